@@ -1,4 +1,4 @@
-"""Independent check of the nonlinear critical speed on a pure cone (issue 13, item 6).
+"""Independent check of the nonlinear critical speed on a pure cone.
 
 Every wheelset of the car runs on the analytic cone table of ``tests/cone_table.py``
 (conicity λ, Δr = 2 λ y exactly, constant contact angle arctan λ, knife-edge rails, no
@@ -11,11 +11,16 @@ starts to hunt. Printed:
 2. the Hopf speed of the exudyn model linearised about free rolling on the same table
    (:func:`mbs.linearize.hopf_speed`);
 3. for each speed factor, the growth rate [1/s] of the leading wheelset's lateral
-   motion in a nonlinear run from a 1 mm offset (log of its peaks against time, after
-   ``--skip`` seconds): negative decays, positive grows.
+   motion in a nonlinear run from a 1 mm offset (the envelope fit of the limit-cycle
+   classifier after ``--skip`` seconds, 4 s by default, when the faster modes of the
+   start have died out): negative decays, positive grows.
+
+``--step``, ``--newton-rel-tol`` and ``--spectral-radius`` change the solver settings of
+the nonlinear runs (measured: none of them moves a growth rate by more than 0.001 1/s).
+The test ``tests/test_cone_critical_speed.py`` asserts the bracket.
 
 Usage: ``PYTHONPATH=$PWD python benchmarks/cone_critical_speed.py [--design original]
-[--conicity 0.1] [--duration 4] [--factors 0.90 0.92 0.95 0.97 1.0 1.03]``
+[--conicity 0.1] [--duration 8] [--factors 0.90 0.93 0.95 0.96 0.97 1.0 1.03]``
 """
 
 from __future__ import annotations
@@ -35,13 +40,13 @@ KMH = 1.0 / 3.6
 
 
 def growth_rate(t, y, skip_s):
-    """Slope [1/s] of log |y| at its peaks after ``skip_s`` (NaN if fewer than 4)."""
-    a = np.abs(y)
-    pk = np.flatnonzero((a[1:-1] >= a[:-2]) & (a[1:-1] > a[2:])) + 1
-    pk = pk[t[pk] > skip_s]
-    if pk.size < 4:
-        return float("nan")
-    return float(np.polyfit(t[pk], np.log(a[pk]), 1)[0])
+    """Envelope growth rate σ [1/s] of ``y`` after ``skip_s`` (the limit-cycle
+    classifier's fit, :attr:`LimitCycleResult.growth_rate_per_s`): the real part of the
+    dominant eigenvalue once the faster modes of the start have died out."""
+    from validation.stability.limit_cycle import classify_response
+    fs = 1.0 / float(t[1] - t[0])
+    return classify_response(y, fs, t_disturbance_end=skip_s,
+                             amplitude_floor=1e-9).growth_rate_per_s
 
 
 def main(argv=None):
@@ -53,15 +58,20 @@ def main(argv=None):
     from mbs.params import load_design
     from mbs.simulate import RunSpec, build_model, vehicle_layout
     from mbs.speed import SpeedProfile
+    from mbs.model import SolverSettings
     from mbs.linear.stability import critical_speed
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--design", default="original")
     ap.add_argument("--conicity", type=float, default=0.1)
-    ap.add_argument("--duration", type=float, default=4.0, help="simulated time [s]")
-    ap.add_argument("--skip", type=float, default=1.0, help="transient left out [s]")
+    ap.add_argument("--duration", type=float, default=8.0, help="simulated time [s]")
+    ap.add_argument("--skip", type=float, default=4.0, help="transient left out [s]")
     ap.add_argument("--factors", type=float, nargs="+",
                     default=[0.90, 0.92, 0.95, 0.97, 1.0, 1.03])
+    ap.add_argument("--step", type=float, default=None, help="time step [s]")
+    ap.add_argument("--newton-rel-tol", type=float, default=None)
+    ap.add_argument("--spectral-radius", type=float, default=None)
+    ap.add_argument("--no-hopf", action="store_true")
     a = ap.parse_args(argv)
     d = load_design(a.design)
     table = cone_table(lam=a.conicity, l=0.75, r0=d.wheel_rail.nominal_rolling_radius,
@@ -79,8 +89,11 @@ def main(argv=None):
                     creep_options={})
     tables = {w.body: table for w in vehicle_layout(d, spec0).wheelsets}
     leading = vehicle_layout(d, spec0).meta["leading_wheelset"]
-    h = hopf_speed(d, "new", 0.8 * v17, 1.2 * v17, step_m_s=0.02 * v17, tables=tables)
-    if h.speed_m_s is not None:
+    h = None if a.no_hopf else hopf_speed(d, "new", 0.8 * v17, 1.2 * v17,
+                                          step_m_s=0.02 * v17, tables=tables)
+    if h is None:
+        pass
+    elif h.speed_m_s is not None:
         print(f"exudyn linearised Hopf speed: {h.speed_m_s / KMH:.1f} km/h at "
               f"{h.mode.frequency_hz:.2f} Hz ({h.speed_m_s / v17:.3f} v17)")
     else:
@@ -90,8 +103,13 @@ def main(argv=None):
     col = leading.replace(".", "_") + "_yrel_m"
     for fac in a.factors:
         t0 = time.time()
+        solver = SolverSettings()
+        for k, v in (("step_s", a.step), ("newton_rel_tol", a.newton_rel_tol),
+                     ("spectral_radius", a.spectral_radius)):
+            if v is not None:
+                setattr(solver, k, v)
         spec = RunSpec(speed=SpeedProfile.constant(fac * v17), wheel="new",
-                       creep_law="linear", creep_options={})
+                       creep_law="linear", creep_options={}, solver=solver)
         model = build_model(d, irr.Track.zero(), spec, tables=tables)
         try:
             model.solve_static()

@@ -46,6 +46,10 @@ def test_decaying_several_rates(zeta, f):
         expected = math.exp(-2 * math.pi * zeta / math.sqrt(1 - zeta**2))
         assert r.decay_ratio == pytest.approx(expected, rel=0.01)
         assert r.damping_ratio == pytest.approx(zeta, rel=0.1)
+        # the envelope's growth rate is the eigenvalue's real part −ζ ω_n, within
+        # 0.01 f (the 1 % of the per-cycle ratio above, as a rate)
+        wn = 2 * np.pi * f / math.sqrt(1 - zeta**2)
+        assert r.growth_rate_per_s == pytest.approx(-zeta * wn, abs=0.01 * f)
 
 
 def test_limit_cycle_with_noise_and_growth_to_saturation():

@@ -156,6 +156,15 @@ class LimitCycleResult:
     def is_limit_cycle(self) -> bool:
         return self.verdict == "limit_cycle"
 
+    @property
+    def growth_rate_per_s(self) -> float:
+        """Exponential growth rate σ [1/s] of the envelope, ln(decay_ratio) · f_d: the
+        real part of the dominant eigenvalue for a linear response (negative decays);
+        NaN where the decay ratio is."""
+        if not (self.decay_ratio > 0):
+            return math.nan
+        return math.log(self.decay_ratio) * self.dominant_frequency_hz
+
     def as_dict(self) -> dict:
         """JSON-ready summary (without the envelope arrays)."""
         keys = ("verdict", "amplitude_m", "dominant_frequency_hz", "decay_ratio",

@@ -1,0 +1,94 @@
+"""Independent check of the nonlinear critical speed: the exudyn car on a pure cone.
+
+Every wheelset of the original car runs on the analytic cone table of
+``tests/cone_table.py`` (λ = 0.1, Δr = 2 λ y exactly, constant contact angle, knife-edge
+rails, no flange) with Kalker's linear creep law, so the contact is linear at every
+amplitude. The 17-DOF linear model (:mod:`mbs.linear`, its own equations of motion, on
+the table's linear parameters with the roll-rate lateral creepage) then predicts the
+speed v17 at which the nonlinear time-domain model must start to hunt. Measured
+(``benchmarks/cone_critical_speed.py``, 2026-12-22): v17 = 662.6 km/h (3.54 Hz); the
+nonlinear runs' envelope growth changes sign between 0.96 and 0.97 v17, and the exudyn
+model linearised about free rolling has its Hopf speed at 0.964 v17 (3.46 Hz). The 3.5 %
+between the two models is documented in docs/theory/linearisation.md.
+
+Asserted: the nonlinear model decays at 0.95 v17 and grows at v17 — its critical speed
+is bracketed within 5 % below the 17-DOF value — and the growth rates of the time-domain
+runs equal the real part of the least-stable eigenvalue of the exudyn model linearised
+at the same speed within 0.02 1/s (integration and amplitude add nothing at 0.1 mm).
+"""
+
+import numpy as np
+import pytest
+
+import irregularities as irr
+from cone_table import cone_table
+from mbs.linear import build_linear_model, contact_parameters
+from mbs.linear.stability import critical_speed
+from mbs.linearize import eigenvalues, least_stable, linearized_model
+from mbs.simulate import RunSpec, build_model, vehicle_layout
+from mbs.speed import SpeedProfile
+from validation.stability.limit_cycle import classify_response
+
+LAMBDA = 0.1
+DURATION_S = 8.0
+SKIP_S = 4.0          # transient of the faster modes left out of the growth-rate fit
+OFFSET_M = 1e-4       # initial lateral offset of the leading wheelset
+
+
+@pytest.fixture(scope="module")
+def cone_case(original):
+    d = original
+    table = cone_table(lam=LAMBDA, l=0.75, r0=d.wheel_rail.nominal_rolling_radius,
+                       load=d.car().wheel_load)
+    lin = build_linear_model(d.car(), contact_parameters(d, "new", table=table,
+                                                         amplitude_m=1e-3),
+                             roll_rate_creepage=True)
+    v17 = critical_speed(lin)
+    spec = RunSpec(speed=SpeedProfile.constant(v17), wheel="new", creep_law="linear",
+                   creep_options={})
+    layout = vehicle_layout(d, spec)
+    tables = {w.body: table for w in layout.wheelsets}
+    return d, v17, tables, layout.meta["leading_wheelset"]
+
+
+def _growth(design, speed, tables, leading):
+    spec = RunSpec(speed=SpeedProfile.constant(speed), wheel="new", creep_law="linear",
+                   creep_options={})
+    model = build_model(design, irr.Track.zero(), spec, tables=tables)
+    try:
+        model.solve_static()
+        model.displace({leading: OFFSET_M})
+        r = model.run(DURATION_S, static=False)
+    finally:
+        model.release()
+    assert r.status == "ok", r.reason
+    h = r.history
+    t = h["time_s"].to_numpy()
+    y = h[leading.replace(".", "_") + "_yrel_m"].to_numpy()
+    res = classify_response(y, 1.0 / (t[1] - t[0]), t_disturbance_end=SKIP_S,
+                            amplitude_floor=1e-9)
+    return res.growth_rate_per_s
+
+
+def _linearised_growth(design, speed, tables):
+    m = linearized_model(design, speed, "new", tables=tables)
+    try:
+        return least_stable(eigenvalues(m))[0]
+    finally:
+        m.release()
+
+
+def test_cone_17dof_critical_speed_is_in_its_measured_place(cone_case):
+    """The reference itself: v17 on the λ = 0.1 cone, 662.6 km/h (0.5 %)."""
+    _, v17, _, _ = cone_case
+    assert v17 * 3.6 == pytest.approx(662.6, rel=0.005)
+
+
+@pytest.mark.parametrize("factor,sign", [(0.95, -1), (1.00, +1)])
+def test_nonlinear_cone_run_brackets_the_17dof_critical_speed(cone_case, factor, sign):
+    d, v17, tables, leading = cone_case
+    g = _growth(d, factor * v17, tables, leading)
+    assert np.sign(g) == sign, f"growth {g:+.3f} 1/s at {factor} v17"
+    assert abs(g) > 0.03          # clear of zero: the sign is not noise
+    g_lin = _linearised_growth(d, factor * v17, tables)
+    assert g == pytest.approx(g_lin, abs=0.02)
