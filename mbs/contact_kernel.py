@@ -512,7 +512,7 @@ def jit_creep_law(law: str = "polach", G: float | None = None, **options) -> Cre
     """The creep law ``law`` of :mod:`mbs.creep` with its options (validated there, one
     :class:`~railval.errors.InputError` for a bad name or option), ready for the
     kernel."""
-    from mbs.creep import law_options
+    from mbs.creep_choice import law_options
     from mbs.creep_fastsim import BOUNDS, FLEXIBILITIES
     from mbs.creep_linear import G_STEEL
 

@@ -45,7 +45,8 @@ from mbs.creep_fastsim import (BOUNDS, FLEXIBILITIES, NX_DEFAULT, NY_DEFAULT, fa
                                fastsim_fast, fastsim_vec)
 from mbs.creep_linear import G_STEEL, kalker_linear, kalker_linear_vec, spin_moment_bound
 from mbs.creep_choice import (DEFAULT_LAW, LAWS, RUN_DEFAULT_OPTIONS, CreepChoice,
-                              checked_law_options, parse_law_options, resolve_creep)
+                              checked_law_options, law_options, parse_law_options,
+                              resolve_creep)
 from mbs.creep_polach import POLACH_PARAMETER_SETS, polach, polach_vec
 from mbs.creep_she import shen_hedrick_elkins, shen_hedrick_elkins_vec
 
@@ -59,83 +60,6 @@ __all__ = [
 ]
 
 _SOURCE = "creep law"
-
-
-def law_options(law, **options):
-    """Validated, complete keyword options of a law (defaults filled in).
-
-    Parameters
-    ----------
-    law : str
-        One of :data:`LAWS`.
-    **options
-        ``polach``: ``parameters`` (a name of :data:`POLACH_PARAMETER_SETS`, default
-        ``"dry"``), overrides ``k_A``, ``k_S``, ``A``, ``B`` [s/m] and ``constant_mu``
-        (bool: A = 1, B = 0). ``fastsim``: ``nx``, ``ny`` (int ≥ 2), ``bound``
-        (``"elliptic"``/``"parabolic"``), ``flexibility`` (``"kalker"``/``"blended"``),
-        ``richardson`` (bool). ``she``, ``linear``: none.
-
-    Returns
-    -------
-    dict
-        The keyword arguments for the law's function (``polach``: k_A, k_S, A, B;
-        ``fastsim``: nx, ny, bound, flexibility, richardson).
-
-    Raises
-    ------
-    InputError
-        Unknown law or option, or an option value out of range.
-    """
-    if law not in LAWS:
-        raise InputError(_SOURCE, "law", law, "one of " + ", ".join(LAWS))
-    if law == "polach":
-        allowed = {"parameters", "k_A", "k_S", "A", "B", "constant_mu"}
-        _no_unknown(law, options, allowed)
-        name = options.get("parameters", "dry")
-        if name not in POLACH_PARAMETER_SETS:
-            raise InputError(_SOURCE, "polach.parameters", name,
-                             "one of " + ", ".join(POLACH_PARAMETER_SETS))
-        ps = POLACH_PARAMETER_SETS[name]
-        out = {k: float(options.get(k, ps[k])) for k in ("k_A", "k_S", "A", "B")}
-        if options.get("constant_mu", False):
-            out["A"], out["B"] = 1.0, 0.0
-        if not (0.0 < out["k_S"] <= out["k_A"] <= 1.0):
-            raise InputError(_SOURCE, "polach.k_A, k_S", (out["k_A"], out["k_S"]),
-                             "0 < k_S <= k_A <= 1 (Polach 2005)")
-        if not 0.0 <= out["A"] <= 1.0:
-            raise InputError(_SOURCE, "polach.A", out["A"], "0 <= A <= 1")
-        if not (out["B"] >= 0.0 and math.isfinite(out["B"])):
-            raise InputError(_SOURCE, "polach.B", out["B"], "a finite B >= 0 [s/m]")
-        return out
-    if law == "fastsim":
-        allowed = {"nx", "ny", "bound", "flexibility", "richardson"}
-        _no_unknown(law, options, allowed)
-        out = {"nx": options.get("nx", NX_DEFAULT), "ny": options.get("ny", NY_DEFAULT),
-               "bound": options.get("bound", "elliptic"),
-               "flexibility": options.get("flexibility", "kalker"),
-               "richardson": bool(options.get("richardson", True))}
-        for k in ("nx", "ny"):
-            v = out[k]
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 2:
-                raise InputError(_SOURCE, f"fastsim.{k}", v, "an integer >= 2")
-            out[k] = int(v)
-        if out["bound"] not in BOUNDS:
-            raise InputError(_SOURCE, "fastsim.bound", out["bound"],
-                             "one of " + ", ".join(BOUNDS))
-        if out["flexibility"] not in FLEXIBILITIES:
-            raise InputError(_SOURCE, "fastsim.flexibility", out["flexibility"],
-                             "one of " + ", ".join(FLEXIBILITIES))
-        return out
-    _no_unknown(law, options, set())
-    return {}
-
-
-def _no_unknown(law, options, allowed):
-    for k in options:
-        if k not in allowed:
-            raise InputError(_SOURCE, f"{law} option", k,
-                             ("one of " + ", ".join(sorted(allowed))) if allowed
-                             else "no options for this law")
 
 
 def creep_law(law=DEFAULT_LAW, **options):

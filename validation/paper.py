@@ -33,3 +33,12 @@ def _plain(entry):
     if "car" in entry:
         return (entry["car"], entry["point"], entry["speed_kmh"], entry["direction"])
     return {name: _plain(e) for name, e in entry.items()}
+
+
+def format_paper_value(value) -> str:
+    """A paper figure as text: a range ``(low, high)`` as ``"low–high"`` (one number if
+    both ends are equal, an "approximately" figure), a number with ``:g``."""
+    if isinstance(value, tuple):
+        lo, hi = value
+        return f"{lo:g}" if lo == hi else f"{lo:g}–{hi:g}"
+    return f"{value:g}" if isinstance(value, (int, float)) else str(value)

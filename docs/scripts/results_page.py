@@ -29,6 +29,7 @@ from validation.report.tables import to_markdown
 #: tables of the run shown on the page, in this order (glob patterns in ``tables/``)
 TABLES = (
     ("Acceptance checks", ["acceptance.md"]),
+    ("The paper table: railval beside the paper", ["paper_table.md"]),
     ("Critical speeds (linear and nonlinear, worn wheel)",
      ["side_by_side_critical_speed_kmh.md", "side_by_side_en14363_critical_speed_kmh.md",
       "side_by_side_hopf_critical_speed_kmh.md"]),

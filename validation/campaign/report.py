@@ -23,6 +23,7 @@ from markupsafe import Markup
 from railval.io import atomic_write_text
 from validation.campaign import registry
 from validation.campaign.compare import tolerance_for
+from validation.report.paper_table import paper_table
 from validation.report.tables import extremes, side_by_side, to_html, write_table
 from validation.campaign.store import metrics_frame
 
@@ -60,6 +61,18 @@ def build(store, campaign, verdicts: list, findings: list | None = None,
         parts.append(to_html(acc))
     else:
         parts.append('<p class="note">The campaign declares no acceptance checks.</p>')
+
+    # the paper table: every design's figures beside the paper's
+    paper = paper_table(metrics, designs, ref) if not metrics.empty else pd.DataFrame()
+    if not paper.empty:
+        write_table(paper, store.tables_dir, "paper_table")
+        parts = section("The paper table: railval beside the paper")
+        parts.append("<p class='note'>Each design's figures from this run and, in the "
+                     "columns marked (paper), the design study's (linear 17-DOF model; "
+                     "VI-Rail for the nonlinear critical speed and the comfort). An empty "
+                     "cell: the run has no such figure. Improvements in % over "
+                     f"<b>{html.escape(ref)}</b>, positive = better.</p>")
+        parts.append(to_html(paper))
 
     # comparison with a baseline
     if findings is not None:

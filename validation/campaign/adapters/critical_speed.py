@@ -33,7 +33,7 @@ from __future__ import annotations
 # imported at module level on purpose (registry contract): absent module → unavailable
 from railval.units import KMH
 from validation.common import analysis_solver
-from validation.paper import paper_figures
+from validation.paper import format_paper_value, paper_figures
 from validation.stability.methods import (bifurcation_diagram, critical_speed_ramp,
                                           critical_speed_rampdown, default_bifurcation_speeds)
 from validation.stability.settings import AMPLITUDE_FLOOR_M, StabilitySettings
@@ -210,7 +210,7 @@ def by_design(summary, designs):
         row["EN 14363 (ramp) [km/h]"] = float(en.iloc[0]) if len(en) else None
         paper = PAPER_KMH.get(design)
         row["paper linear [km/h]"] = PAPER_LINEAR.get(design, {}).get("critical_speed_kmh")
-        row["paper VI-Rail [km/h]"] = f"{paper[0]:g}–{paper[1]:g}" if paper else ""
+        row["paper VI-Rail [km/h]"] = format_paper_value(paper) if paper else ""
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -269,7 +269,7 @@ def report(records: list, ctx):
                      "EN 14363 [km/h]": m.get("en14363_critical_speed_kmh"),
                      "Hopf exudyn [km/h]": m.get("hopf_critical_speed_kmh"),
                      "linear [km/h]": m.get("linear_critical_speed_kmh"),
-                     "paper (VI-Rail) [km/h]": f"{paper[0]:g}–{paper[1]:g}" if paper else "",
+                     "paper (VI-Rail) [km/h]": format_paper_value(paper) if paper else "",
                      "max ΣY r.m.s./limit": m.get("en14363_sum_y_ratio"),
                      "max bogie acc. r.m.s./limit": m.get("en14363_bogie_frame_ratio")})
         curves = panels.setdefault(f"{case['design']}", [])
