@@ -113,33 +113,21 @@ def car_layout(design, car_name: str | None = None, wheel: str = "new", x_car: f
                                               wr.rail_inclination, r0,
                                               static_load_N=car.wheel_load))
             for side, sname in ((1, "L"), (-1, "R")):
-                if pr is not None:
-                    p = P((xw, side * pr.semi_spacing, pr.height))
-                    lay.springs.append(Spring(
-                        f"{ws}.primary{sname}", "primary", ws, p, bogie, p,
-                        stiffness=(pr.kx, pr.ky, pr.kz),
-                        preload=(0.0, 0.0, load_axlebox * share_p.get("primary", 0.0))))
-                if pvd is not None and pvd.c > 0 and pvd.count > 0:
-                    p = P((xw, side * pvd.semi_spacing, h_pvd))
-                    lay.springs.append(Spring(f"{ws}.primary_damper{sname}",
-                                              "primary_vertical_damper", ws, p, bogie, p,
-                                              damping=(0.0, 0.0, pvd.c * pvd.count)))
-                _axial(lay, axial, "primary_", f"{ws}.", sname, ws, bogie, xw, side, P,
-                       load_axlebox * share_p.get("primary_vertical", 0.0))
+                _stage(lay, P, ws, bogie, xw, side, sname,
+                       spring=pr, spring_names=("primary", "primary"),
+                       spring_load=load_axlebox * share_p.get("primary", 0.0),
+                       damper=pvd, damper_height=h_pvd,
+                       damper_names=("primary_damper", "primary_vertical_damper"),
+                       axial=axial, stage="primary_",
+                       axial_load=load_axlebox * share_p.get("primary_vertical", 0.0))
         for side, sname in ((1, "L"), (-1, "R")):
-            if air is not None:
-                p = P((xb, side * air.semi_spacing, air.height))
-                lay.springs.append(Spring(
-                    f"{bogie}.air_spring{sname}", "air_spring", bogie, p, carbody, p,
-                    stiffness=(air.kx, air.ky, air.kz),
-                    preload=(0.0, 0.0, load_air * share_s.get("air_spring", 0.0))))
-            if svd is not None and svd.c > 0 and svd.count > 0:
-                p = P((xb, side * svd.semi_spacing, h_sec))
-                lay.springs.append(Spring(f"{bogie}.vertical_damper{sname}",
-                                          "secondary_vertical_damper", bogie, p, carbody, p,
-                                          damping=(0.0, 0.0, svd.c * svd.count)))
-            _axial(lay, axial, "secondary_", f"{bogie}.", sname, bogie, carbody, xb, side, P,
-                   load_air * share_s.get("secondary_vertical", 0.0))
+            _stage(lay, P, bogie, carbody, xb, side, sname,
+                   spring=air, spring_names=("air_spring", "air_spring"),
+                   spring_load=load_air * share_s.get("air_spring", 0.0),
+                   damper=svd, damper_height=h_sec,
+                   damper_names=("vertical_damper", "secondary_vertical_damper"),
+                   axial=axial, stage="secondary_",
+                   axial_load=load_air * share_s.get("secondary_vertical", 0.0))
             if yd is not None and yd.count > 0 and yd.c > 0:
                 n = yd.count / 2.0
                 p = P((xb, side * yd.semi_spacing, yd.height))
@@ -185,6 +173,28 @@ def car_layout(design, car_name: str | None = None, wheel: str = "new", x_car: f
     if "leading_wheelset" not in lay.meta:
         lay.meta["leading_wheelset"] = f"{c}.ws1" if orient > 0 else f"{c}.ws4"
     return lay
+
+
+def _stage(lay, P, lower, upper, x, side, sname, *, spring, spring_names, spring_load,
+           damper, damper_height, damper_names, axial, stage, axial_load):
+    """One side (``sname`` L/R, ``side`` ±1) of a suspension stage between ``lower`` and
+    ``upper`` at track position ``x`` [m]: its spring (stiffness kx, ky, kz at its
+    semi-spacing and height, carrying ``spring_load`` [N] of the static load; skipped if
+    None), its vertical damper (c × count at ``damper_height``; skipped if None or
+    zero) and its axial elements (:func:`_axial`, carrying ``axial_load`` [N]).
+    ``spring_names``/``damper_names`` are (element name, kind); elements are named
+    ``"<lower>.<name><sname>"``."""
+    if spring is not None:
+        p = P((x, side * spring.semi_spacing, spring.height))
+        lay.springs.append(Spring(
+            f"{lower}.{spring_names[0]}{sname}", spring_names[1], lower, p, upper, p,
+            stiffness=(spring.kx, spring.ky, spring.kz), preload=(0.0, 0.0, spring_load)))
+    if damper is not None and damper.c > 0 and damper.count > 0:
+        p = P((x, side * damper.semi_spacing, damper_height))
+        lay.springs.append(Spring(f"{lower}.{damper_names[0]}{sname}", damper_names[1],
+                                  lower, p, upper, p,
+                                  damping=(0.0, 0.0, damper.c * damper.count)))
+    _axial(lay, axial, stage, f"{lower}.", sname, lower, upper, x, side, P, axial_load)
 
 
 def _axial(lay, axial, stage, prefix, sname, lower, upper, x, side, P, vertical_load):

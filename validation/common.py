@@ -1,8 +1,11 @@
 """What the analyses of every stage share: their solver settings and the uniform time grid
-of a run's records (:func:`analysis_solver`, :func:`uniform_history`), and the check of the
-creep settings of an analysis (:func:`check_creep_settings`)."""
+of a run's records (:func:`analysis_solver`, :func:`uniform_history`), the check of the
+creep settings of an analysis (:func:`check_creep_settings`) and the solver choice and
+record of the analyses' settings (:class:`SolverChoice`)."""
 
 from __future__ import annotations
+
+from dataclasses import asdict, replace
 
 import numpy as np
 
@@ -37,6 +40,24 @@ def analysis_solver(step_s: float | None = None):
     base = SolverSettings()
     h = base.step_s if step_s is None else checked_number("solver", "step_s", step_s, "s")
     return SolverSettings(step_s=h, output_step_s=h * max(1, round(OUTPUT_STEP_S / h)))
+
+
+class SolverChoice:
+    """What the settings dataclasses of the time-domain analyses share: a ``solver``
+    field (a :class:`mbs.model.SolverSettings`, or None for :func:`analysis_solver`'s)
+    and their record as plain data (tuples as lists, the solver settings in full)."""
+
+    def solver_settings(self):
+        """The solver settings the runs use: ``solver``, else :func:`analysis_solver`."""
+        return self.solver if self.solver is not None else analysis_solver()
+
+    def as_dict(self) -> dict:
+        d = asdict(replace(self, solver=None))
+        for k, v in d.items():
+            if isinstance(v, tuple):
+                d[k] = list(v)
+        d["solver"] = self.solver_settings().as_dict()
+        return d
 
 
 def uniform_history(history):

@@ -49,7 +49,7 @@ are written with :func:`validation.report.tables.write_table` (CSV, Markdown, HT
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -57,6 +57,7 @@ from railval.checks import checked_number
 from railval.errors import InputError
 from railval.units import KMH
 from validation.comfort.indices import en12299_nmv, iso2631_rms, sperling_wz
+from validation.common import SolverChoice
 from validation.paper import paper_figures
 
 DIRECTIONS = ("mc-leading", "tc-leading")
@@ -72,7 +73,7 @@ PAPER_COMFORT = paper_figures("comfort")
 
 
 @dataclass
-class ComfortSettings:
+class ComfortSettings(SolverChoice):
     """Track and model of the comfort runs (plain data; recorded with every result).
 
     ``length_m`` the ERRI track length [m] (10 000 for the full study); ``level``
@@ -122,16 +123,6 @@ class ComfortSettings:
         check_creep_settings(self, src)
         return self
 
-    def solver_settings(self):
-        from validation.common import analysis_solver
-        return self.solver if self.solver is not None else analysis_solver()
-
-    def as_dict(self) -> dict:
-        d = asdict(replace(self, solver=None))
-        d["band_m"] = list(self.band_m)
-        d["components"] = list(self.components)
-        d["solver"] = self.solver_settings().as_dict()
-        return d
 
 
 def comfort_track(settings: ComfortSettings):

@@ -4,13 +4,13 @@ describes the methods), as :class:`StabilitySettings`."""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass
 
 
 from railval.errors import InputError
 from railval.checks import checked_number
 from railval.units import KMH
-from validation.common import analysis_solver, check_creep_settings
+from validation.common import SolverChoice, check_creep_settings
 
 
 RAMP_AMPLITUDE_M = 0.010            #: lateral ramp amplitude A [m]
@@ -36,7 +36,7 @@ F_RANGE_HZ = (1.0, 20.0)
 
 # --------------------------------------------------------------------------- settings
 @dataclass
-class StabilitySettings:
+class StabilitySettings(SolverChoice):
     """How every stability run is made and judged (plain data; recorded with results).
 
     Lengths in m, times in s. ``vehicle`` ``"car"`` (the design's reference car, as in
@@ -91,11 +91,3 @@ class StabilitySettings:
         check_creep_settings(self, src)
         return self
 
-    def solver_settings(self):
-        return self.solver if self.solver is not None else analysis_solver()
-
-    def as_dict(self) -> dict:
-        d = asdict(replace(self, solver=None))
-        d["f_range_hz"] = list(self.f_range_hz)
-        d["solver"] = self.solver_settings().as_dict()
-        return d
