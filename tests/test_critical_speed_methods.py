@@ -79,3 +79,20 @@ def test_bad_method_input(design):
         critical_speed_rampdown(design, SHORT, 300 * KMH, 400 * KMH, rates_m_s2=(1.0,))
     with pytest.raises(InputError, match="rates_m_s2"):
         critical_speed_rampdown(design, SHORT, 400 * KMH, 300 * KMH, rates_m_s2=(-1.0,))
+
+
+@pytest.mark.slow
+def test_rampdown_from_a_car_that_hunts_at_the_end_speed_says_so():
+    """CASE I with its lateral damper's series stiffness hunts from about 275 km/h: a
+    ramp-down search over 350–500 km/h finds it hunting at the bottom already, so there
+    is no speed to ramp down through — no critical speed, a note that says why and what
+    to change, never an error (the first default run of 2026-12-22 failed here)."""
+    from mbs.params import load_design
+    d = load_design("case1-series")
+    res = critical_speed_rampdown(d, SHORT, speed_end_m_s=350 * KMH,
+                                  speed_max_m_s=500 * KMH, rates_m_s2=(1.0,),
+                                  include_linear=False)
+    assert res.critical_speed_m_s is None and res.runs == []
+    assert "hunts at the end speed 350.0 km/h" in res.note
+    assert "rampdown_end_kmh" in res.note
+    json.dumps(res.to_json(), allow_nan=False)

@@ -340,10 +340,17 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
         extra["start_search"] = coarse
         held = [r.speed_m_s for r in coarse.runs
                 if r.status == "ok" and r.verdict == "limit_cycle"]
+        why = None
         if not held:
-            vlin, lin_note = with_linear(design, settings, include_linear)
             why = ("no run of the coarse search held a limit cycle without a safeguard "
                    "stopping it: no hunting state to ramp down from; " + coarse.note)
+        elif max(held) <= v1:
+            why = (f"the car hunts at the end speed {v1 / KMH:.1f} km/h already (the "
+                   "coarse search's only hunting state is the bottom of its range): the "
+                   "vanishing speed lies below it; lower the end speed "
+                   "(rampdown_end_kmh); " + coarse.note)
+        if why is not None:
+            vlin, lin_note = with_linear(design, settings, include_linear)
             criteria = {"limit_cycle": CriterionSpeed(
                 "limit_cycle", None, limit_cycle_definition(settings), note=why)}
             criteria.update(linear_criteria(design, settings, include_linear))
