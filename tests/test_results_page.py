@@ -47,3 +47,39 @@ def test_page_from_a_real_linear_run(results_page, tmp_path):
     assert "python docs/scripts/results_page.py runs/lin --out docs/results/lin.md" in page
     assert "parameter hash: original" in page and "parameter hash: case1" in page
     assert str(tmp_path) not in page                    # no machine path on the page
+
+
+def test_also_run_replaces_an_analysis_of_a_design_in_the_paper_table(results_page,
+                                                                     tmp_path):
+    """A second run's cases replace the main run's of the same analysis and design in the
+    paper table (a rerun in another bracket), the page says so and shows both provenances,
+    and the regeneration command names both runs."""
+    from validation.campaign.nightly import run_nightly
+    runs = {}
+    for name, designs, wheel in (("main", '["original", "case1"]', "worn"),
+                                 ("extra", '["case1"]', "new")):
+        camp = tmp_path / f"{name}.toml"
+        camp.write_text(textwrap.dedent(f"""
+            [campaign]
+            name = "{name}"
+            designs = {designs}
+            [analyses.linear]
+            wheel = "{wheel}"
+            """))
+        runs[name] = tmp_path / "runs" / name
+        assert run_nightly(str(camp), out=str(runs[name]), workers=1, progress=False,
+                           log=lambda m: None) == 0
+    records, replaced = results_page.merged_records(runs["main"], [runs["extra"]])
+    got = {(r["case"]["design"], r["case"]["options"]["wheel"]) for r in records}
+    assert got == {("original", "worn"), ("case1", "new")}
+    assert list(replaced) == [("linear", "case1")]
+    cmds = ["railval nightly main.toml --out runs/main",
+            "railval nightly extra.toml --out runs/extra"]
+    page = results_page.results_page(runs["main"], cmds, "docs/results/x.md",
+                                      also=[runs["extra"]])
+    assert "## The paper table: railval beside the paper" in page
+    assert "linear of case1 from run `" in page
+    assert page.count("| code revision") == 2
+    assert ("python docs/scripts/results_page.py runs/main --also runs/extra --out "
+            "docs/results/x.md") in page
+    assert str(tmp_path) not in page

@@ -9,8 +9,17 @@ The page is generated, never pasted: the provenance comes from the run's ``manif
 (code revision, exudyn version, campaign file hash, parameter hashes, solver settings,
 seeds, case states), the tables are the run's own Markdown tables (``tables/*.md``, written
 by the report with :func:`validation.report.tables.to_markdown`; the provenance table is
-rendered by the same function). Nothing else of the run is read, and no machine path is
-written into the page.
+rendered by the same function), and the paper table
+(:func:`validation.report.paper_table.paper_table`) is computed from the run's case
+records. No machine path is written into the page.
+
+``--also RUN_DIR`` (repeatable) names further runs whose cases replace the main run's
+cases of the same analysis and design in the paper table (e.g. a rerun of one design's
+critical speeds in another bracket); their provenance is shown too, and the page says
+which of its figures come from which run::
+
+    python docs/scripts/results_page.py runs/default --also runs/case1-series \
+        --out docs/results/default.md
 """
 
 from __future__ import annotations
@@ -29,7 +38,6 @@ from validation.report.tables import to_markdown
 #: tables of the run shown on the page, in this order (glob patterns in ``tables/``)
 TABLES = (
     ("Acceptance checks", ["acceptance.md"]),
-    ("The paper table: railval beside the paper", ["paper_table.md"]),
     ("Critical speeds (linear and nonlinear, worn wheel)",
      ["side_by_side_critical_speed_kmh.md", "side_by_side_en14363_critical_speed_kmh.md",
       "side_by_side_hopf_critical_speed_kmh.md"]),
@@ -77,19 +85,70 @@ def provenance_frame(manifest: dict) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["item", "value"])
 
 
-def regenerate_command(command: str, page: str) -> str:
+def regenerate_command(command, page: str) -> str:
     """The command that writes ``page`` again from the run folder that ``command`` (the
-    campaign's command line) writes with ``--out`` (``RUN_DIR`` when it names none)."""
+    campaign's command line) writes with ``--out`` (``RUN_DIR`` when it names none);
+    with several commands (a list), the runs of the others as ``--also``."""
     import shlex
-    words = shlex.split(command)
-    run = words[words.index("--out") + 1] if "--out" in words[:-1] else "RUN_DIR"
+    commands = [command] if isinstance(command, str) else list(command)
+
+    def run_of(cmd):
+        words = shlex.split(cmd)
+        return words[words.index("--out") + 1] if "--out" in words[:-1] else "RUN_DIR"
+
+    also = "".join(f" --also {run_of(c)}" for c in commands[1:])
     extra = "" if page == "docs/results/index.md" else f" --out {page}"
-    return f"python docs/scripts/results_page.py {run}{extra}"
+    cmds = [c for c in commands[1:]]
+    quoted = "".join(f" --command {shlex.quote(c)}" for c in commands) if cmds else ""
+    return f"python docs/scripts/results_page.py {run_of(commands[0])}{also}{extra}{quoted}"
 
 
-def results_page(run_dir: Path, command: str, page: str = "docs/results/index.md") -> str:
-    """The Markdown of the results page for the run in ``run_dir``; ``page`` its path
-    from the repository root (for the regeneration command it shows)."""
+def merged_records(run_dir: Path, also=()) -> tuple[list, dict]:
+    """The case records of ``run_dir`` with those of each run in ``also`` replacing its
+    records of the same (analysis, design); returns (records, {(analysis, design): run
+    id} of the replaced ones)."""
+    from validation.campaign.store import RunStore
+    records = RunStore.open(run_dir).records()
+    replaced = {}
+    for extra in also:
+        store = RunStore.open(extra)
+        new = store.records()
+        keys = {(r["case"]["analysis"], r["case"]["design"]) for r in new}
+        records = [r for r in records
+                   if (r["case"]["analysis"], r["case"]["design"]) not in keys] + new
+        replaced.update({k: store.manifest.get("run_id") for k in keys})
+    return records, replaced
+
+
+def paper_section(run_dir: Path, manifest: dict, also=()) -> list:
+    """The page's paper table (Markdown lines) from the merged records."""
+    from validation.campaign.store import metrics_frame
+    from validation.report.paper_table import paper_table
+    records, replaced = merged_records(run_dir, also)
+    camp = manifest.get("campaign", {})
+    designs = list(manifest.get("designs", {})) or sorted({r["case"]["design"]
+                                                           for r in records})
+    table = paper_table(metrics_frame(records), designs,
+                        camp.get("reference_design") or "original")
+    if table.empty:
+        return []
+    out = ["## The paper table: railval beside the paper", "",
+           "Each design's figures from this run and, in the columns marked (paper), the "
+           "design study's (its linear 17-DOF model; VI-Rail for the nonlinear critical "
+           "speeds and the comfort). An empty cell: the run has no such figure. The paper "
+           "gives the improvements of CASE I and CASE II over the original.", ""]
+    if replaced:
+        out += ["Figures from another run: " + "; ".join(
+            f"{a} of {d} from run `{rid}`" for (a, d), rid in sorted(replaced.items()))
+            + " (its provenance below).", ""]
+    return out + [to_markdown(table), ""]
+
+
+def results_page(run_dir: Path, command: str, page: str = "docs/results/index.md",
+                 also=()) -> str:
+    """The Markdown of the results page for the run in ``run_dir`` (and the runs in
+    ``also``, module docstring); ``page`` its path from the repository root (for the
+    regeneration command it shows)."""
     manifest = json.loads((run_dir / "manifest.json").read_text(encoding="utf-8"))
     tables = run_dir / "tables"
     made = datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
@@ -101,7 +160,7 @@ def results_page(run_dir: Path, command: str, page: str = "docs/results/index.md
         + ", not pasted. Regenerate it with",
         "",
         "```bash",
-        command,
+        *([command] if isinstance(command, str) else list(command)),
         regenerate_command(command, page),
         "```",
         "",
@@ -114,7 +173,15 @@ def results_page(run_dir: Path, command: str, page: str = "docs/results/index.md
         "",
         to_markdown(provenance_frame(manifest)),
     ]
-    shown = set()
+    for extra in also:
+        m = json.loads((Path(extra) / "manifest.json").read_text(encoding="utf-8"))
+        out += ["", f"Run `{m.get('run_id')}`:", "", to_markdown(provenance_frame(m))]
+    out += [""]
+    acc = tables / "acceptance.md"
+    if acc.exists():
+        out += ["## Acceptance checks", "", acc.read_text(encoding="utf-8"), ""]
+    out += paper_section(run_dir, manifest, also)
+    shown = {"acceptance.md"}
     others = sorted(p.name for p in tables.glob("side_by_side_*.md")
                     if p.name not in {n for _, names in TABLES for n in names})
     for title, names in (*TABLES, ("Other metrics", others), ("Cases", [CASES_TABLE])):
@@ -135,19 +202,33 @@ def main(argv=None) -> int:
     parser.add_argument("run_dir", type=Path, help="campaign run folder (manifest.json, tables/)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1]
                         / "results" / "index.md", help="page to write (default docs/results/index.md)")
-    parser.add_argument("--command", default="railval nightly --quick --out runs/quick",
-                        help="the command that made the run, shown on the page")
+    parser.add_argument("--command", action="append", default=None,
+                        help="the command that made the run, shown on the page (default "
+                             "'railval nightly --quick --out runs/quick'); repeated: then "
+                             "the commands of the --also runs, in their order")
+    parser.add_argument("--also", type=Path, action="append", default=[],
+                        help="a further run whose cases replace the main run's of the same "
+                             "analysis and design in the paper table (repeatable)")
     args = parser.parse_args(argv)
-    if not (args.run_dir / "manifest.json").is_file():
-        print(f"results_page: {args.run_dir}: no manifest.json (not a campaign run folder)",
-              file=sys.stderr)
-        return 2
+    for run in (args.run_dir, *args.also):
+        if not (run / "manifest.json").is_file():
+            print(f"results_page: {run}: no manifest.json (not a campaign run folder)",
+                  file=sys.stderr)
+            return 2
     root = Path(__file__).resolve().parents[2]
     try:
         page = args.out.resolve().relative_to(root).as_posix()
     except ValueError:
         page = args.out.name
-    atomic_write_text(args.out, results_page(args.run_dir, args.command, page))
+    commands = args.command or ["railval nightly --quick --out runs/quick"]
+    if args.also and len(commands) != 1 + len(args.also):
+        print(f"results_page: --command: {len(commands)} given, expected "
+              f"{1 + len(args.also)} with --also (the main run's, then one per --also "
+              "run)",
+              file=sys.stderr)
+        return 2
+    atomic_write_text(args.out, results_page(args.run_dir, commands if args.also else
+                                             commands[0], page, args.also))
     print(f"wrote {args.out}")
     return 0
 
