@@ -72,6 +72,9 @@ def main(argv=None):
     ap.add_argument("--newton-rel-tol", type=float, default=None)
     ap.add_argument("--spectral-radius", type=float, default=None)
     ap.add_argument("--no-hopf", action="store_true")
+    ap.add_argument("--static-load-creep", action="store_true",
+                    help="Kalker's coefficients at the static wheel load (the linear "
+                         "theory of the 17-DOF model) in the exudyn runs and linearisation")
     a = ap.parse_args(argv)
     d = load_design(a.design)
     table = cone_table(lam=a.conicity, l=0.75, r0=d.wheel_rail.nominal_rolling_radius,
@@ -90,7 +93,8 @@ def main(argv=None):
     tables = {w.body: table for w in vehicle_layout(d, spec0).wheelsets}
     leading = vehicle_layout(d, spec0).meta["leading_wheelset"]
     h = None if a.no_hopf else hopf_speed(d, "new", 0.8 * v17, 1.2 * v17,
-                                          step_m_s=0.02 * v17, tables=tables)
+                                          step_m_s=0.02 * v17, tables=tables,
+                                          creep_at_static_load=a.static_load_creep)
     if h is None:
         pass
     elif h.speed_m_s is not None:
@@ -109,7 +113,8 @@ def main(argv=None):
             if v is not None:
                 setattr(solver, k, v)
         spec = RunSpec(speed=SpeedProfile.constant(fac * v17), wheel="new",
-                       creep_law="linear", creep_options={}, solver=solver)
+                       creep_law="linear", creep_options={}, solver=solver,
+                       creep_at_static_load=a.static_load_creep)
         model = build_model(d, irr.Track.zero(), spec, tables=tables)
         try:
             model.solve_static()

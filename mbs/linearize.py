@@ -191,12 +191,14 @@ def _coordinate_groups(model) -> dict:
 def linearized_model(design, speed_m_s: float, wheel: str = "worn", vehicle: str = "car",
                      leading: str = "Mc", creep_law: str = "linear",
                      creep_options: dict | None = None, mu: float | None = None,
-                     tables: dict | None = None):
+                     tables: dict | None = None, creep_at_static_load: bool = False):
     """The exudyn model of ``design`` at constant ``speed_m_s`` [m/s] on perfect track,
     ready to linearise (:func:`linear_matrices` solves its static equilibrium).
 
     ``tables`` (``{wheelset body: ContactTable}``) replaces the profiles area's tables
-    (e.g. an analytic cone, for tests), as in :func:`mbs.simulate.build_model`."""
+    (e.g. an analytic cone, for tests), as in :func:`mbs.simulate.build_model`;
+    ``creep_at_static_load`` holds Kalker's coefficients at the static wheel load (the
+    linear theory of the 17-DOF model; :class:`mbs.wheel_rail.WheelRailContacts`)."""
     import irregularities as irr
     from mbs.simulate import RunSpec, build_model
     from mbs.speed import SpeedProfile
@@ -204,7 +206,7 @@ def linearized_model(design, speed_m_s: float, wheel: str = "worn", vehicle: str
     spec = RunSpec(speed=SpeedProfile.constant(float(speed_m_s)), vehicle=vehicle,
                    leading=leading, wheel=wheel, creep_law=creep_law,
                    creep_options={} if creep_options is None else dict(creep_options),
-                   mu=mu)
+                   mu=mu, creep_at_static_load=bool(creep_at_static_load))
     return build_model(design, irr.Track.zero(), spec, tables=tables)
 
 
@@ -276,7 +278,8 @@ def hopf_speed(design, wheel: str = "worn", speed_min_m_s: float | None = None,
                xtol_m_s: float = HOPF_XTOL_M_S, vehicle: str = "car", leading: str = "Mc",
                creep_law: str = "linear", creep_options: dict | None = None,
                mu: float | None = None, min_frequency_hz: float = MIN_FREQUENCY_HZ,
-               tables: dict | None = None) -> HopfResult:
+               tables: dict | None = None,
+               creep_at_static_load: bool = False) -> HopfResult:
     """Hopf speed [m/s] of ``design`` linearised about centred running (module docstring).
 
     Parameters
@@ -297,6 +300,8 @@ def hopf_speed(design, wheel: str = "worn", speed_min_m_s: float | None = None,
         Eigenvalues with a damped frequency below this [Hz] count as real (0.05 Hz).
     tables : dict, optional
         Contact tables replacing the profiles area's (:func:`linearized_model`).
+    creep_at_static_load : bool
+        Kalker's coefficients at the static wheel load (:func:`linearized_model`).
     """
     from scipy.optimize import brentq
 
@@ -313,7 +318,7 @@ def hopf_speed(design, wheel: str = "worn", speed_min_m_s: float | None = None,
 
     def evaluate(v):
         model = linearized_model(design, v, wheel, vehicle, leading, creep_law,
-                                 creep_options, mu, tables)
+                                 creep_options, mu, tables, creep_at_static_load)
         try:
             w = eigenvalues(model)
         finally:
@@ -351,7 +356,7 @@ def hopf_speed(design, wheel: str = "worn", speed_min_m_s: float | None = None,
     a, b = float(V[k_cross - 1]), float(V[k_cross])
     root = float(brentq(g, a, b, xtol=xtol_m_s))
     model = linearized_model(design, root, wheel, vehicle, leading, creep_law,
-                             creep_options, mu, tables)
+                             creep_options, mu, tables, creep_at_static_load)
     try:
         ms = modes(model, min_frequency_hz, lateral_only=False)
         w = eigenvalues(model)

@@ -140,13 +140,17 @@ class VehicleModel:
     contact_damping : float
         Normal contact damping per wheel at the static load [N s/m] (Hunt–Crossley
         form; see :class:`mbs.wheel_rail.WheelRailContacts`).
+    creep_at_static_load : bool
+        Kalker's coefficients held at the static wheel load (see
+        :class:`mbs.wheel_rail.WheelRailContacts`; default False).
     """
 
     def __init__(self, layout: Layout, tables: dict, track, speed: SpeedProfile, creep,
                  mu: float, start_m: float = 0.0,
                  settings: SolverSettings | None = None,
                  safeguards: Safeguards | None = None,
-                 longitudinal_restraint=(2.0e6, 2.0e5), contact_damping: float = 2.0e5):
+                 longitudinal_restraint=(2.0e6, 2.0e5), contact_damping: float = 2.0e5,
+                 creep_at_static_load: bool = False):
         import exudyn as exu
         from exudyn import itemInterface as ii
 
@@ -179,7 +183,7 @@ class VehicleModel:
         self._add_rotationals()
         self._add_bumpstops()
         self._add_longitudinal_restraints(*longitudinal_restraint)
-        self._add_contact(contact_damping)
+        self._add_contact(contact_damping, creep_at_static_load)
         self._sensors = {}
         self._add_sensors()
         self.mbs.Assemble()
@@ -312,7 +316,7 @@ class VehicleModel:
                 self.mbs.AddObject(ii.ObjectConnectorCartesianSpringDamper(
                     markerNumbers=[mg, mc], stiffness=[kx, 0, 0], damping=[cx, 0, 0]))
 
-    def _add_contact(self, contact_damping: float):
+    def _add_contact(self, contact_damping: float, creep_at_static_load: bool = False):
         """The wheel/rail contact: :class:`~mbs.wheel_rail.WheelRailContacts` of all
         wheelsets, a pitch spring per wheelset that holds its spin perturbation in the
         static solution only (the spin has no static stiffness: creep acts on its rate),
@@ -337,7 +341,8 @@ class VehicleModel:
             self._static_only.append(mbs.AddObject(ii.ObjectConnectorRigidBodySpringDamper(
                 markerNumbers=[mg, mw], stiffness=K)))
         self.contacts = WheelRailContacts(specs, self.creep, self.mu, self.track,
-                                          contact_damping=contact_damping)
+                                          contact_damping=contact_damping,
+                                          creep_at_static_load=creep_at_static_load)
         self.wheelset_names = list(self.contacts.names)
         self._contact_nodes = []
         if specs:

@@ -43,6 +43,9 @@ class RunSpec:
     solver: SolverSettings = field(default_factory=SolverSettings)
     safeguards: Safeguards = field(default_factory=Safeguards)
     contact_damping: float = 2.0e5  #: normal contact damping per wheel [N s/m]
+    #: Kalker's coefficients at the static wheel load (the linear theory; default: they
+    #: follow the wheel load, :class:`mbs.wheel_rail.WheelRailContacts`)
+    creep_at_static_load: bool = False
     #: lateral displacements [m] of bodies (layout names, e.g. ``"M1.ws1"``) added to
     #: the static equilibrium at t = 0: the initial condition of a transient run
     initial_offsets: dict = field(default_factory=dict)
@@ -94,7 +97,8 @@ def build_model(design, track, spec: RunSpec, tables: dict | None = None,
     start = track.x_range[0] - x_front - 1.0
     return model_class(layout, tables, track, spec.speed, creep, mu=mu, start_m=start,
                        settings=spec.solver, safeguards=spec.safeguards,
-                       contact_damping=spec.contact_damping)
+                       contact_damping=spec.contact_damping,
+                       creep_at_static_load=spec.creep_at_static_load)
 
 
 def run_duration(track, spec: RunSpec) -> float:

@@ -78,13 +78,22 @@ class WheelRailContacts:
         Normal contact damping [N s/m] per wheel at the table's static load, in the
         Hunt–Crossley form N = k_H δ^1.5 (1 + χ δ̇) with χ = contact_damping / N_static
         (damping proportional to the Hertz force: zero at first touch, no tension).
+    creep_at_static_load : bool
+        Hold the contact ellipse a, b — and so Kalker's coefficients — at the table's
+        static wheel load instead of scaling them with the wheel load (Hertz: a, b ∝
+        N^(1/3), so f11, f22 ∝ N^(2/3) and f23 ∝ N). False by default (the physics);
+        True is the classical linear theory of the 17-DOF model (coefficients at the
+        static load), for like-for-like comparisons: on a coned tread the steady spin
+        creepage ∓sin δ0/r0 gives each wheel a steady lateral force f23 sin δ0 / r0, and
+        with load-dependent f23 a load transfer between the wheels turns it into a net
+        lateral force the linear theory does not have (docs/theory/linearisation.md).
         Assumed: 2·10⁵ N s/m, ζ ≈ 9 % of the wheel-on-Hertz-spring mode; the rigid
         rails have no pad or ballast damping of their own, and without it the undamped
         ~150 Hz wheel/contact mode can gain energy in impacts (flange, wheel lift).
     """
 
     def __init__(self, wheelsets, creep, mu: float, track,
-                 contact_damping: float = 2.0e5):
+                 contact_damping: float = 2.0e5, creep_at_static_load: bool = False):
         self.names = [w["name"] for w in wheelsets]
         tables, tab_of = [], []
         for w in wheelsets:
@@ -133,6 +142,10 @@ class WheelRailContacts:
         wsp[:, ck.W_CHI] = np.where(load_ref > 0,
                                     self.contact_damping / np.where(load_ref > 0, load_ref,
                                                                     1.0), 0.0)
+        if creep_at_static_load:
+            # the kernels scale a, b by (N / load_ref)^(1/3) only where load_ref > 0
+            wsp[:, ck.W_LOAD_REF] = 0.0
+        self.creep_at_static_load = bool(creep_at_static_load)
         self._wsp = wsp
         self._r_spin = wsp[:, ck.W_R_SPIN]      # a view: free_rolling writes in place
         self._vehicle = (self._tabs, self._cols, self._track, self._par, self._wsp,

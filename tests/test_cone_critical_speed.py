@@ -6,15 +6,25 @@ rails, no flange) with Kalker's linear creep law, so the contact is linear at ev
 amplitude. The 17-DOF linear model (:mod:`mbs.linear`, its own equations of motion, on
 the table's linear parameters with the roll-rate lateral creepage) then predicts the
 speed v17 at which the nonlinear time-domain model must start to hunt. Measured
-(``benchmarks/cone_critical_speed.py``, 2026-12-22): v17 = 662.6 km/h (3.54 Hz); the
-nonlinear runs' envelope growth changes sign between 0.96 and 0.97 v17, and the exudyn
-model linearised about free rolling has its Hopf speed at 0.964 v17 (3.46 Hz). The 3.5 %
-between the two models is documented in docs/theory/linearisation.md.
+(``benchmarks/cone_critical_speed.py [--static-load-creep]``, 2026-12-22): v17 = 662.6
+km/h (3.54 Hz);
 
-Asserted: the nonlinear model decays at 0.95 v17 and grows at v17 — its critical speed
-is bracketed within 5 % below the 17-DOF value — and the growth rates of the time-domain
-runs equal the real part of the least-stable eigenvalue of the exudyn model linearised
-at the same speed within 0.02 1/s (integration and amplitude add nothing at 0.1 mm).
+* with Kalker's coefficients held at the static wheel load, as in the linear theory the
+  17-DOF model follows (``creep_at_static_load``), the nonlinear runs' envelope growth
+  changes sign between 1.02 and 1.03 v17 and the linearised exudyn model's Hopf speed is
+  1.018 v17 (3.55 Hz);
+* with the coefficients following the wheel load (the default physics: Hertz, f23 ∝ N)
+  the sign changes between 0.96 and 0.97 v17 (Hopf 0.964 v17, 3.46 Hz): on the cone each
+  wheel's steady spin creepage carries a steady lateral force f23 sin δ0 / r0, and a load
+  transfer between the wheels makes it a net lateral force the linear theory has not
+  (docs/theory/linearisation.md).
+
+Asserted: at the static-load coefficients the nonlinear model decays at 0.97 v17 and
+grows at 1.05 v17 — its critical speed is bracketed within −3 % … +5 % of the 17-DOF
+value; with the load-dependent coefficients it decays at 0.95 v17 and grows at v17; and
+every growth rate of a time-domain run equals the real part of the least-stable
+eigenvalue of the exudyn model linearised at the same speed within 0.02 1/s (integration
+and amplitude add nothing at 0.1 mm).
 """
 
 import numpy as np
@@ -51,9 +61,9 @@ def cone_case(original):
     return d, v17, tables, layout.meta["leading_wheelset"]
 
 
-def _growth(design, speed, tables, leading):
+def _growth(design, speed, tables, leading, static):
     spec = RunSpec(speed=SpeedProfile.constant(speed), wheel="new", creep_law="linear",
-                   creep_options={})
+                   creep_options={}, creep_at_static_load=static)
     model = build_model(design, irr.Track.zero(), spec, tables=tables)
     try:
         model.solve_static()
@@ -70,8 +80,8 @@ def _growth(design, speed, tables, leading):
     return res.growth_rate_per_s
 
 
-def _linearised_growth(design, speed, tables):
-    m = linearized_model(design, speed, "new", tables=tables)
+def _linearised_growth(design, speed, tables, static):
+    m = linearized_model(design, speed, "new", tables=tables, creep_at_static_load=static)
     try:
         return least_stable(eigenvalues(m))[0]
     finally:
@@ -84,11 +94,14 @@ def test_cone_17dof_critical_speed_is_in_its_measured_place(cone_case):
     assert v17 * 3.6 == pytest.approx(662.6, rel=0.005)
 
 
-@pytest.mark.parametrize("factor,sign", [(0.95, -1), (1.00, +1)])
-def test_nonlinear_cone_run_brackets_the_17dof_critical_speed(cone_case, factor, sign):
+@pytest.mark.parametrize("static,factor,sign", [
+    (True, 0.97, -1), (True, 1.05, +1),          # the linear theory's coefficients
+    (False, 0.95, -1), (False, 1.00, +1)])       # coefficients following the load
+def test_nonlinear_cone_run_brackets_the_17dof_critical_speed(cone_case, static, factor,
+                                                              sign):
     d, v17, tables, leading = cone_case
-    g = _growth(d, factor * v17, tables, leading)
+    g = _growth(d, factor * v17, tables, leading, static)
     assert np.sign(g) == sign, f"growth {g:+.3f} 1/s at {factor} v17"
     assert abs(g) > 0.03          # clear of zero: the sign is not noise
-    g_lin = _linearised_growth(d, factor * v17, tables)
+    g_lin = _linearised_growth(d, factor * v17, tables, static)
     assert g == pytest.approx(g_lin, abs=0.02)

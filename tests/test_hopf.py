@@ -19,7 +19,10 @@ against 862.4 km/h at 2.72 Hz. Tolerance: 6 % on the speed, 5 % on the frequency
 models differ in the DOFs the 17-DOF model leaves out: wheelset roll and bounce, bogie
 and carbody pitch and bounce, the contact's normal elasticity). The worn result is also
 required to lie nearer the 0.1 mm than the 3 mm linearisation: the amplitude of the
-linearisation is resolved.
+linearisation is resolved. With Kalker's coefficients held at the static wheel load in the
+exudyn contact, as the 17-DOF model's linear theory has them (``creep_at_static_load``),
+the worn Hopf speed is 381.8 km/h: the 1.7 % left is the load dependence of the spin
+creep force (docs/theory/linearisation.md), so that comparison is held to 0.5 %.
 """
 
 import math
@@ -71,6 +74,17 @@ def test_worn_hopf_root_matches_the_17_dof_model_at_the_same_linearization(desig
 
 
 @pytest.mark.slow
+@pytest.mark.slow
+def test_worn_hopf_at_static_load_coefficients_meets_the_17_dof_model(design):
+    """The like-for-like comparison: both models with the coefficients at the static
+    load (0.5 % on the speed, 2 % on the frequency)."""
+    v17, f17 = _linear_17dof(design, "worn", TABLE_STEP_M)
+    h = hopf_speed(design, "worn", 370 * KMH, 400 * KMH, step_m_s=10 * KMH,
+                   creep_at_static_load=True)
+    assert h.speed_m_s == pytest.approx(v17, rel=0.005)
+    assert h.mode.frequency_hz == pytest.approx(f17, rel=0.02)
+
+
 def test_brent_root_is_a_sign_change_of_the_largest_real_part(design, worn):
     """The root lies inside its grid bracket, g = max Re s is negative 0.1 km/h below it
     and positive 0.1 km/h above it, and at the root |g| is below 1e-3 1/s."""
