@@ -96,6 +96,13 @@ def test_acceptance_checks(tmp_path):
                       "original": "pass",
                       "bounds on every wavelength": "pass",
                       "largest frequency bounded": "fail"}
+    # a reduced verdict names where its extreme sits
+    largest = verdicts[3]["details"][0]         # one per design
+    assert largest["item"].startswith("max(frequency_hz) at ")
+    quals = dict(kv.split("=") for kv in largest["item"].split(" at ")[1].split(", "))
+    top = max((r for r in records if r["case"]["design"] == largest["design"]),
+              key=lambda r: r["result"]["metrics"]["frequency_hz"])
+    assert all(float(top["case"]["axes"][k]) == float(v) for k, v in quals.items())
     within = verdicts[0]["details"]
     assert len(within) == 6 and all(d["passed"] for d in within)     # paired per conicity
     better = verdicts[1]["details"]

@@ -224,6 +224,16 @@ def _reduce(items, how):
     return sum(vals) / len(vals)
 
 
+def _where_extreme(items, how) -> str:
+    """For ``max``/``min``: where the extreme value sits (its qualifiers: car, point,
+    speed, direction …), so that a verdict names the place; empty for a mean."""
+    if how not in ("max", "min") or not items:
+        return ""
+    pick = max if how == "max" else min
+    quals = pick(items, key=lambda it: it[2])[0]
+    return ", ".join(f"{k}={v}" for k, v in quals.items())
+
+
 def _evaluate(check, design, values):
     ctype = check["type"]
     sel = _select(values, check["analysis"], design, check["metric"], check["where"])
@@ -233,8 +243,11 @@ def _evaluate(check, design, values):
                  "passed": False, "text": f"no value of {check['metric']} "
                                           f"{_fmt_where(check['where'])} in {label}"}]
     if ctype == "bounds":
-        items = sel if check["reduce"] == "each" else \
-            [({}, f"{check['reduce']}({check['metric']})", _reduce(sel, check["reduce"]))]
+        how = check["reduce"]
+        at = _where_extreme(sel, how)
+        items = sel if how == "each" else \
+            [({}, f"{how}({check['metric']})" + (f" at {at}" if at else ""),
+              _reduce(sel, how))]
         out = []
         for _, name, value in items:
             ok = (check["min"] is None or value >= check["min"]) and \
@@ -268,8 +281,11 @@ def _evaluate(check, design, values):
             pairs.append((name, value, match[0][2], match[0][1]))
     else:
         how = check["reduce"]
-        pairs.append((f"{how}({check['metric']})", _reduce(sel, how), _reduce(ref_sel, how),
-                      f"{how}({ref['metric']}) of {ref['analysis']}/{ref_design}"))
+        at, ref_at = _where_extreme(sel, how), _where_extreme(ref_sel, how)
+        pairs.append((f"{how}({check['metric']})" + (f" at {at}" if at else ""),
+                      _reduce(sel, how), _reduce(ref_sel, how),
+                      f"{how}({ref['metric']}) of {ref['analysis']}/{ref_design}"
+                      + (f" at {ref_at}" if ref_at else "")))
     out = []
     for name, value, refval, refname in pairs:
         if ctype == "within":
