@@ -17,6 +17,7 @@ from validation.comfort.indices import (
     comfort_reactions,
     en12299_nmv,
     iso2631_rms,
+    iso2631_spectrum_summary,
     nmv_from_block_rms,
     nmv_label,
     sperling_weighted_rms,
@@ -221,3 +222,17 @@ def test_nmv_scale():
 def test_bad_input(call):
     with pytest.raises(InputError):
         call()
+
+
+def test_spectrum_summary_of_two_sines_by_closed_form():
+    """Two sines, 1.25 Hz (in the carbody band) and 6 Hz: the dominant frequency is the
+    one with the larger weighted amplitude, and the band's share of the weighted mean
+    square is A1²|W(f1)|² / (A1²|W(f1)|² + A2²|W(f2)|²) (Parseval), within 1 point."""
+    fs, dur = 200.0, 200.0
+    for a1, a2 in ((0.2, 0.1), (0.05, 0.3)):
+        a = _sine(a1, 1.25, fs, dur) + _sine(a2, 6.0, fs, dur, 0.4)
+        f_dom, share = iso2631_spectrum_summary(a, fs, "lateral", skip_s=5.0)
+        w1, w2 = (float(weighting_magnitude("Wd", f)) for f in (1.25, 6.0))
+        p1, p2 = (a1 * w1) ** 2, (a2 * w2) ** 2
+        assert f_dom == pytest.approx(1.25 if p1 > p2 else 6.0, abs=0.05)
+        assert share == pytest.approx(100 * p1 / (p1 + p2), abs=1.0)

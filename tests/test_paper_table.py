@@ -36,7 +36,10 @@ def table():
     for design, lo, hi in (("original", 0.10, 0.25), ("case1", 0.08, 0.20)):
         for speed, value in ((200, lo), (300, hi)):
             recs.append(_rec("comfort", design,
-                             {"iso2631_lateral_ms2[car=M1,point=p1]": value},
+                             {"iso2631_lateral_ms2[car=M1,point=p1]": value,
+                              "iso2631_lateral_peak_hz[car=M1,point=p1]": speed / 200.0,
+                              "iso2631_lateral_carbody_band_pct[car=M1,point=p1]":
+                                  speed / 10.0},
                              speed=speed, direction="mc-leading"))
     return paper_table(metrics_frame(recs), ["original", "case1", "case1-series", "case2"])
 
@@ -86,3 +89,11 @@ def test_comfort_extremes_and_improvements(table):
     assert imp_hi["case1"] == pytest.approx(20.0)        # (0.25 − 0.20) / 0.25
     assert imp_lo["case1 (paper)"] == 48 and imp_hi["case1 (paper)"] == 49
     assert imp_lo["original"] is None or imp_lo["original"] != imp_lo["original"]
+
+
+def test_spectrum_rows_are_taken_where_the_index_is_highest(table):
+    f = _row(table, "  dominant frequency")
+    share = _row(table, "  share of its weighted mean square")
+    # the highest index of both designs is at 300 km/h: 1.5 Hz and 30 % there
+    assert (f["original"], f["case1"]) == (1.5, 1.5)
+    assert (share["original"], share["case1"]) == (30.0, 30.0)

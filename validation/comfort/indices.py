@@ -100,6 +100,42 @@ def iso2631_rms(a, fs: float, axis: str = "lateral", skip_s: float = 0.0) -> flo
     return rms(_skip(aw, float(fs), skip_s, src))
 
 
+#: the band of the carbody's lateral/sway modes [Hz] (1.1-1.5 Hz on the designs; the
+#: bogie and wheelset modes lie above 2 Hz): its share of the weighted mean square says
+#: whether a comfort index is the carbody's oscillation
+CARBODY_BAND_HZ = (0.5, 2.0)
+
+
+def iso2631_spectrum_summary(a, fs: float, axis: str = "lateral", skip_s: float = 0.0,
+                             band_hz: tuple = CARBODY_BAND_HZ,
+                             segment_s: float = 20.0) -> tuple[float, float]:
+    """Where the ISO 2631-1 weighted acceleration has its power: (dominant frequency [Hz],
+    share of the weighted mean square inside ``band_hz`` [%]).
+
+    The weighted signal of :func:`iso2631_rms` (same weighting and ``skip_s``) is
+    resolved by Welch's method (Hann segments of ``segment_s`` seconds, 50 % overlap;
+    ``scipy.signal.welch``); the dominant frequency is the PSD's largest value above
+    0.2 Hz, the share the PSD's integral over ``band_hz`` over its integral above 0.2 Hz
+    (the mean square without the record's slow drift). Pure function; SI units."""
+    from scipy import signal as sps
+    from scipy.integrate import trapezoid
+    src = "validation.comfort.indices.iso2631_spectrum_summary"
+    if axis not in ISO2631_AXIS_WEIGHTING:
+        raise InputError(src, "axis", axis, f"one of {', '.join(ISO2631_AXIS_WEIGHTING)}")
+    fs = float(fs)
+    aw = _skip(weight_signal(ISO2631_AXIS_WEIGHTING[axis], a, fs), fs, skip_s, src)
+    n = min(aw.size, max(8, int(round(segment_s * fs))))
+    f, p = sps.welch(aw, fs=fs, window="hann", nperseg=n, noverlap=n // 2)
+    keep = f > 0.2
+    f, p = f[keep], p[keep]
+    total = float(trapezoid(p, f)) if f.size > 1 else 0.0
+    if not total > 0:
+        return math.nan, math.nan
+    inside = (f >= band_hz[0]) & (f <= band_hz[1])
+    share = float(trapezoid(p[inside], f[inside])) / total if inside.sum() > 1 else 0.0
+    return float(f[int(np.argmax(p))]), 100.0 * share
+
+
 def comfort_reactions(a_w: float) -> tuple[str, ...]:
     """All ISO 2631-1 Annex C reactions whose (overlapping) range contains ``a_w`` [m/s²]."""
     a_w = float(a_w)

@@ -56,13 +56,17 @@ import numpy as np
 from railval.checks import checked_number
 from railval.errors import InputError
 from railval.units import KMH
-from validation.comfort.indices import en12299_nmv, iso2631_rms, sperling_wz
+from validation.comfort.indices import (en12299_nmv, iso2631_rms,
+                                       iso2631_spectrum_summary, sperling_wz)
 from validation.common import SolverChoice
 from validation.paper import paper_figures
 
 DIRECTIONS = ("mc-leading", "tc-leading")
 COMFORT_SPEEDS_KMH = (200.0, 250.0, 300.0, 350.0)
 INDEX_COLUMNS = ("iso2631_lateral_ms2", "en12299_nmv", "sperling_wz_lateral")
+#: where the lateral index has its power (:func:`iso2631_spectrum_summary`): the weighted
+#: PSD's dominant frequency [Hz] and the carbody band's share of the mean square [%]
+SPECTRUM_COLUMNS = ("iso2631_lateral_peak_hz", "iso2631_lateral_carbody_band_pct")
 #: the shortest record of a floor point on the faded-in track: one EN 12299 block [s]
 EN12299_BLOCK_S = 5.0
 
@@ -222,9 +226,12 @@ def comfort_indices(result, design, track, settings: ComfortSettings) -> list:
         ax, ay, az = (h[f"{base}_a{k}_m_s2"].to_numpy()[:i1] for k in "xyz")
         skip = i0 / fs
         nmv = en12299_nmv(ax, ay, az, fs, skip_s=skip)
+        f_peak, carbody_share = iso2631_spectrum_summary(ay, fs, "lateral", skip_s=skip)
         rows.append({
             "car": car, "point": p,
             "iso2631_lateral_ms2": iso2631_rms(ay, fs, "lateral", skip_s=skip),
+            "iso2631_lateral_peak_hz": f_peak,
+            "iso2631_lateral_carbody_band_pct": carbody_share,
             "en12299_nmv": nmv.nmv,
             "en12299_nmv_lateral": 6.0 * nmv.a_yp95,
             "sperling_wz_lateral": sperling_wz(ay, fs, "lateral", skip_s=skip),

@@ -5,8 +5,9 @@ that an engineer reads beside them: the linear 17-DOF figures (least carbody dam
 where it sits, the worn-wheel critical speed, the speed at which the bogie damping falls
 to 5 %), the nonlinear worn-wheel critical speed by every method and creep law with the
 EN 14363 and Hopf speeds, and the ISO 2631 lateral comfort of the four-car train (lowest
-and highest over the speeds, directions, cars and floor points, where each sits, and the
-improvements over the reference design). Columns: for each design its value and, where
+and highest over the speeds, directions, cars and floor points, where each sits, at the
+highest the dominant frequency and the carbody band's share of the weighted acceleration —
+which frequency band makes it — and the improvements over the reference design). Columns: for each design its value and, where
 the paper has one, the paper's (``"<design> (paper)"``). A figure the run did not produce
 is an empty cell, never a number. Values are rounded as they are read (km/h and % to
 0.1, Hz to 0.01, m/s² to 0.0001; the paper's figures as it prints them); the run's ``metrics`` table has them in full.
@@ -45,6 +46,22 @@ def _pick(metrics, analysis: str, base: str, design: str, **quals):
     if sub.empty:
         return None
     v = float(sub["value"].iloc[0])
+    return None if math.isnan(v) else v
+
+
+def _at_highest(metrics, analysis: str, design: str, base: str):
+    """``base`` at the qualifiers (car, point, speed, direction) where ``design`` has
+    its highest ISO 2631 lateral index in ``analysis``; None if absent."""
+    sub = metrics[(metrics["analysis"] == analysis) & (metrics["design"] == design)]
+    iso = sub[sub["base"] == "iso2631_lateral_ms2"]
+    if iso.empty:
+        return None
+    top = iso.loc[iso["value"].idxmax(), "metric"]
+    name = base + top[len("iso2631_lateral_ms2"):]
+    hit = sub[sub["metric"] == name]
+    if hit.empty:
+        return None
+    v = float(hit["value"].iloc[0])
     return None if math.isnan(v) else v
 
 
@@ -138,6 +155,13 @@ def paper_table(metrics, designs: list, reference: str = "original",
             cp("highest"))
         row("  where (car, point, speed, direction)", "", ecol("highest at"),
             cp("highest_at"))
+        for base, label, unit in (
+                ("iso2631_lateral_peak_hz", "dominant frequency of the weighted lateral "
+                 "acceleration there", "Hz"),
+                ("iso2631_lateral_carbody_band_pct", "share of its weighted mean square in "
+                 "the carbody band 0.5–2 Hz", "%")):
+            row("  " + label, unit, {d: _at_highest(metrics, comfort_analysis, d, base)
+                                     for d in designs})
         if "lowest" in col:
             row(f"improvement of the lowest index over {reference}", "%",
                 {d: v for d, v in ecol(col["lowest"]).items() if d != reference},

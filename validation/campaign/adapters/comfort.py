@@ -8,7 +8,10 @@ else the default law).
 
 Metrics, per car and floor point (qualifiers ``car``, ``point``; the machinery adds
 ``speed_kmh`` and ``direction``): ``iso2631_lateral_ms2``, ``en12299_nmv``,
-``sperling_wz_lateral``. The machinery's lowest/highest per design with the improvement
+``sperling_wz_lateral``; and where the lateral index has its power,
+``iso2631_lateral_peak_hz`` (dominant frequency of the weighted PSD) and
+``iso2631_lateral_carbody_band_pct`` (share of the weighted mean square in the carbody
+band 0.5–2 Hz). The machinery's lowest/highest per design with the improvement
 over the reference design is the paper's comfort summary; the report hook adds Figure 8
 and the comparison with the paper's numbers. A run a safeguard stopped has status
 ``derailed``/``diverged`` and no metrics (the reason in ``error``).
@@ -48,8 +51,9 @@ def run(case: dict) -> dict:
     if r.status == "ok":
         for rec in r.records:
             q = {"car": rec["car"], "point": rec["point"]}
-            for key in rc.INDEX_COLUMNS:
-                metrics[metric_name(key, **q)] = rec[key]
+            for key in rc.INDEX_COLUMNS + rc.SPECTRUM_COLUMNS:
+                if rec.get(key) == rec.get(key):          # NaN: no spectrum (a flat record)
+                    metrics[metric_name(key, **q)] = rec[key]
             windows[f"{rec['car']}.{rec['point']}"] = {
                 k: rec[k] for k in ("window_start_s", "window_end_s", "window_start_m",
                                     "window_end_m", "nmv_n_blocks", "nmv_standard_duration")}
