@@ -125,6 +125,12 @@ def paper_table(metrics, designs: list, reference: str = "original",
         cs("en14363_critical_speed_kmh", "ramp"))
     row("Hopf speed of the linearised exudyn model, worn wheel", "km/h",
         cs("hopf_critical_speed_kmh", "ramp"))
+    row("  its limiting mode's frequency", "Hz", cs("hopf_frequency_hz", "ramp"))
+    shares = {k: cs(f"hopf_energy_share_{k}", "ramp")
+              for k in ("carbody", "bogie", "wheelset")}
+    row("  its kinetic energy: carbody / bogie frames / wheelsets", "%",
+        {d: (None if any(shares[k][d] is None for k in shares) else
+             " / ".join(f"{100 * shares[k][d]:.0f}" for k in shares)) for d in designs})
     for law in LAWS:
         row(f"nonlinear critical speed, worn wheel, ramp + bisection, {law} creep", "km/h",
             {d: _pick(metrics, laws_analysis, "critical_speed_kmh", d, method="ramp",
