@@ -93,7 +93,13 @@ def test_campaign_runs_the_three_analyses(campaign_run):
     comfort = recs["comfort"]
     assert set(comfort["metrics"]) == {
         f"{b}[car=M1,point={p}]" for b in ("iso2631_lateral_ms2", "en12299_nmv",
-                                           "sperling_wz_lateral") for p in ("p1", "p2")}
+                                           "sperling_wz_lateral", "iso2631_lateral_peak_hz",
+                                           "iso2631_lateral_carbody_band_pct")
+        for p in ("p1", "p2")}
+    for p in ("p1", "p2"):
+        assert 0.2 < comfort["metrics"][f"iso2631_lateral_peak_hz[car=M1,point={p}]"] < 80
+        assert 0 <= comfort["metrics"][
+            f"iso2631_lateral_carbody_band_pct[car=M1,point={p}]"] <= 100
     assert comfort["info"]["windows"]["M1.p1"]["window_start_m"] >= 49.0
 
 
