@@ -96,8 +96,9 @@ N_PAR = 15
 #: distance e of the rails' contact points [m], Hunt–Crossley damping χ [s/m], sink of the
 #: node reference below the centred pose [m], track position of the nominal centre at
 #: t = 0 [m], mass [kg]
-W_LOAD_REF, W_IY, W_R0, W_R_SPIN, W_E, W_CHI, W_SINK, W_X_NOM, W_MASS = range(9)
-N_WS = 9
+W_LOAD_REF, W_IY, W_R0, W_R_SPIN, W_E, W_CHI, W_SINK, W_X_NOM, W_MASS, W_ROLL_SHIFT = \
+    range(10)
+N_WS = 10
 #: ``idx``: the creep law, then the table of each wheelset
 I_LAW = 0
 I_TABLE = 1
@@ -156,6 +157,7 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
     e_r = wsp[w, W_E]
     chi = wsp[w, W_CHI]
     Iy = wsp[w, W_IY]
+    roll_shift = wsp[w, W_ROLL_SHIFT] != 0.0
     V = kin[K_V]
     Om = kin[K_OMEGA]
     y = kin[K_Y]
@@ -224,23 +226,60 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
         ys_t = vy - V * (rl[4] if s == 0 else rl[5]) + h_c * th_t
         for k in range(2):
             c = cols[s, k]
-            g0 = tab[i, c[0]]
-            g1 = tab[i + 1, c[0]]
+            vert = tab[i, c[2]] * w1m + tab[i + 1, c[2]] * wt
+            lat_r = tab[i, c[11]] * w1m + tab[i + 1, c[11]] * wt
+            # the centred-pose clearance of the rolled wheel: rolling by dphi about the
+            # centre moves the wheel's surface at the contact sideways as well as up —
+            # sideways by about −vb·dphi, vb ≈ −r its height below the centre in the
+            # wheelset's own frame: at a flange 3–4 mm for the 8 mrad of its rigid pose
+            # — so the clearance is read at the shifted row, exact in the rotation
+            # (docs/theory/nonlinear-model.md); (lb, vb): the rigid-pose point turned
+            # back by its pose's roll
+            if roll_shift:
+                c0 = math.cos(roll0)
+                s0 = math.sin(roll0)
+                lb = lat_r * c0 + vert * s0
+                vb = vert * c0 - lat_r * s0
+                cd = math.cos(dphi)
+                sd = math.sin(dphi)
+                shift = lb * (cd - 1.0) - vb * sd
+            else:
+                # the first release's clearance: the roll lifts the point by lat·dphi
+                # and does not move it sideways (off by r·dphi·tan γ: mm at a flange)
+                lb = 0.0
+                vb = 0.0
+                cd = 1.0
+                sd = 0.0
+                shift = 0.0
+            qc = (ys + shift - y0) / dy
+            if qc <= 0.0:
+                ic = 0
+                wc = 0.0
+            elif qc >= n - 1:
+                ic = n - 2
+                wc = 1.0
+            else:
+                ic = int(qc)
+                wc = qc - ic
+            g0 = tab[ic, c[0]]
+            g1 = tab[ic + 1, c[0]]
             if g0 >= EMPTY_GAP or g1 >= EMPTY_GAP:
                 # an empty slot (the table's no-candidate gap) on either side of the
                 # cell: no contact, and nothing interpolated toward the sentinel
                 for m in range(N_DETAIL):
                     dw[s, k, m] = 0.0
                 continue
-            gap = g0 * w1m + g1 * wt
-            lat = tab[i, c[1]] * w1m + tab[i + 1, c[1]] * wt
-            clearance = gap + dz + dphi * lat
+            gap = g0 * (1.0 - wc) + g1 * wc
+            lat = tab[ic, c[1]] * (1.0 - wc) + tab[ic + 1, c[1]] * wc
+            if roll_shift:
+                lift = lb * sd + vb * (cd - 1.0)
+            else:
+                lift = dphi * lat
+            clearance = gap + dz + lift
             if clearance >= 0.0:
                 for m in range(N_DETAIL):
                     dw[s, k, m] = 0.0
                 continue
-            vert = tab[i, c[2]] * w1m + tab[i + 1, c[2]] * wt
-            lat_r = tab[i, c[11]] * w1m + tab[i + 1, c[11]] * wt
             gam = tab[i, c[3]] * w1m + tab[i + 1, c[3]] * wt
             a0 = tab[i, c[4]] * w1m + tab[i + 1, c[4]] * wt
             b0 = tab[i, c[5]] * w1m + tab[i + 1, c[5]] * wt
@@ -254,7 +293,13 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
             delta = -clearance * cg
             # approach rate: d(clearance)/dt by the chain rule through the table
             dgap = (g1 - g0) / dy
-            clear_t = dgap * ys_t + vz - zmid_t + (w0 - th_t) * lat
+            # (d shift/dt, d lift/dt) = (−(lb sd + vb cd), lb cd − vb sd)·(w0 − th_t)
+            rr = w0 - th_t
+            if roll_shift:
+                clear_t = (dgap * (ys_t - (lb * sd + vb * cd) * rr) + vz - zmid_t
+                           + (lb * cd - vb * sd) * rr)
+            else:
+                clear_t = dgap * ys_t + vz - zmid_t + rr * lat
             N = kh * delta * math.sqrt(delta) * (1.0 - chi * clear_t * cg)
             if N < 0.0:
                 N = 0.0

@@ -143,6 +143,9 @@ class VehicleModel:
     creep_at_static_load : bool
         Kalker's coefficients held at the static wheel load (see
         :class:`mbs.wheel_rail.WheelRailContacts`; default False).
+    contact_roll_shift : bool
+        The rolled wheel's clearance with the sideways motion of its contact point
+        (``roll_shift`` of :class:`mbs.wheel_rail.WheelRailContacts`; default False).
     """
 
     def __init__(self, layout: Layout, tables: dict, track, speed: SpeedProfile, creep,
@@ -150,7 +153,7 @@ class VehicleModel:
                  settings: SolverSettings | None = None,
                  safeguards: Safeguards | None = None,
                  longitudinal_restraint=(2.0e6, 2.0e5), contact_damping: float = 2.0e5,
-                 creep_at_static_load: bool = False):
+                 creep_at_static_load: bool = False, contact_roll_shift: bool = False):
         import exudyn as exu
         from exudyn import itemInterface as ii
 
@@ -183,7 +186,7 @@ class VehicleModel:
         self._add_rotationals()
         self._add_bumpstops()
         self._add_longitudinal_restraints(*longitudinal_restraint)
-        self._add_contact(contact_damping, creep_at_static_load)
+        self._add_contact(contact_damping, creep_at_static_load, contact_roll_shift)
         self._sensors = {}
         self._add_sensors()
         self.mbs.Assemble()
@@ -316,7 +319,8 @@ class VehicleModel:
                 self.mbs.AddObject(ii.ObjectConnectorCartesianSpringDamper(
                     markerNumbers=[mg, mc], stiffness=[kx, 0, 0], damping=[cx, 0, 0]))
 
-    def _add_contact(self, contact_damping: float, creep_at_static_load: bool = False):
+    def _add_contact(self, contact_damping: float, creep_at_static_load: bool = False,
+                     contact_roll_shift: bool = False):
         """The wheel/rail contact: :class:`~mbs.wheel_rail.WheelRailContacts` of all
         wheelsets, a pitch spring per wheelset that holds its spin perturbation in the
         static solution only (the spin has no static stiffness: creep acts on its rate),
@@ -342,7 +346,8 @@ class VehicleModel:
                 markerNumbers=[mg, mw], stiffness=K)))
         self.contacts = WheelRailContacts(specs, self.creep, self.mu, self.track,
                                           contact_damping=contact_damping,
-                                          creep_at_static_load=creep_at_static_load)
+                                          creep_at_static_load=creep_at_static_load,
+                                          roll_shift=contact_roll_shift)
         self.wheelset_names = list(self.contacts.names)
         self._contact_nodes = []
         if specs:

@@ -46,6 +46,9 @@ class RunSpec:
     #: Kalker's coefficients at the static wheel load (the linear theory; default: they
     #: follow the wheel load, :class:`mbs.wheel_rail.WheelRailContacts`)
     creep_at_static_load: bool = False
+    #: the rolled wheel's clearance with the sideways motion of its contact point (off
+    #: until a campaign has been run with it: :class:`mbs.wheel_rail.WheelRailContacts`)
+    contact_roll_shift: bool = False
     #: lateral displacements [m] of bodies (layout names, e.g. ``"M1.ws1"``) added to
     #: the static equilibrium at t = 0: the initial condition of a transient run
     initial_offsets: dict = field(default_factory=dict)
@@ -98,7 +101,8 @@ def build_model(design, track, spec: RunSpec, tables: dict | None = None,
     return model_class(layout, tables, track, spec.speed, creep, mu=mu, start_m=start,
                        settings=spec.solver, safeguards=spec.safeguards,
                        contact_damping=spec.contact_damping,
-                       creep_at_static_load=spec.creep_at_static_load)
+                       creep_at_static_load=spec.creep_at_static_load,
+                       contact_roll_shift=spec.contact_roll_shift)
 
 
 def run_duration(track, spec: RunSpec) -> float:

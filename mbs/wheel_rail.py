@@ -19,7 +19,9 @@ Model (per wheel s ∈ {left, right}, per table slot k ∈ {tread, flange})
   the track frame (so a tilted section pushes the vehicle downhill, as cant does).
 * Vertical clearance of the slot's point from the table's centred-pose fields (roll 0,
   centre at the centred height; see :mod:`profiles.contact_table`):
-  ``c = gap_c(y_s) + (z − z_mid) + (φ − θ)·lat_c`` with z_mid the mean rail height;
+  ``c = gap_c(y_s) + (z − z_mid) + (φ − θ)·lat_c`` with z_mid the mean rail height
+  (with ``roll_shift``: the point rotated by φ − θ exactly, gap_c read at the shifted row;
+  see the parameter);
   penetration along the normal ``δ = max(0, −c)·cos γ_c``; Hertz normal force
   ``N = hertz_k·δ^1.5·(1 + χ δ̇)`` (Hertz with Hunt–Crossley normal damping; δ̇ from the
   chain rule through the table and the rails' rates)
@@ -87,13 +89,24 @@ class WheelRailContacts:
         creepage ∓sin δ0/r0 gives each wheel a steady lateral force f23 sin δ0 / r0, and
         with load-dependent f23 a load transfer between the wheels turns it into a net
         lateral force the linear theory does not have (docs/theory/linearisation.md).
+    roll_shift : bool
+        The clearance of a rolled wheel with the sideways motion of its contact point:
+        rolling by Δφ about the centre moves the wheel surface at the contact, about r
+        below the centre, sideways by about r·Δφ as well as up by lat·Δφ; True reads the
+        centred-pose clearance at the shifted row (exact in the rotation: at the geometry
+        solver's rigid pose every touching slot, tread and flange, is in contact within
+        1 µm up to 9.6 mm of shift on the stand-in wheels). False (the default until a
+        campaign has been run with it) keeps the first release's vertical lat·Δφ only,
+        which leaves a flange 7.5 mm clear at its own rigid contact pose (8.5 mrad of
+        roll) and the tread 0.016–0.05 mm off at 3–6 mm (docs/theory/nonlinear-model.md).
         Assumed: 2·10⁵ N s/m, ζ ≈ 9 % of the wheel-on-Hertz-spring mode; the rigid
         rails have no pad or ballast damping of their own, and without it the undamped
         ~150 Hz wheel/contact mode can gain energy in impacts (flange, wheel lift).
     """
 
     def __init__(self, wheelsets, creep, mu: float, track,
-                 contact_damping: float = 2.0e5, creep_at_static_load: bool = False):
+                 contact_damping: float = 2.0e5, creep_at_static_load: bool = False,
+                 roll_shift: bool = False):
         self.names = [w["name"] for w in wheelsets]
         tables, tab_of = [], []
         for w in wheelsets:
@@ -145,6 +158,8 @@ class WheelRailContacts:
         if creep_at_static_load:
             # the kernels scale a, b by (N / load_ref)^(1/3) only where load_ref > 0
             wsp[:, ck.W_LOAD_REF] = 0.0
+        wsp[:, ck.W_ROLL_SHIFT] = 1.0 if roll_shift else 0.0
+        self.roll_shift = bool(roll_shift)
         self.creep_at_static_load = bool(creep_at_static_load)
         self._wsp = wsp
         self._r_spin = wsp[:, ck.W_R_SPIN]      # a view: free_rolling writes in place
