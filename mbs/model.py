@@ -145,7 +145,7 @@ class VehicleModel:
         :class:`mbs.wheel_rail.WheelRailContacts`; default False).
     contact_roll_shift : bool
         The rolled wheel's clearance with the sideways motion of its contact point
-        (``roll_shift`` of :class:`mbs.wheel_rail.WheelRailContacts`; default False).
+        (``roll_shift`` of :class:`mbs.wheel_rail.WheelRailContacts`; default True).
     """
 
     def __init__(self, layout: Layout, tables: dict, track, speed: SpeedProfile, creep,
@@ -153,7 +153,7 @@ class VehicleModel:
                  settings: SolverSettings | None = None,
                  safeguards: Safeguards | None = None,
                  longitudinal_restraint=(2.0e6, 2.0e5), contact_damping: float = 2.0e5,
-                 creep_at_static_load: bool = False, contact_roll_shift: bool = False):
+                 creep_at_static_load: bool = False, contact_roll_shift: bool = True):
         import exudyn as exu
         from exudyn import itemInterface as ii
 
@@ -320,7 +320,7 @@ class VehicleModel:
                     markerNumbers=[mg, mc], stiffness=[kx, 0, 0], damping=[cx, 0, 0]))
 
     def _add_contact(self, contact_damping: float, creep_at_static_load: bool = False,
-                     contact_roll_shift: bool = False):
+                     contact_roll_shift: bool = True):
         """The wheel/rail contact: :class:`~mbs.wheel_rail.WheelRailContacts` of all
         wheelsets, a pitch spring per wheelset that holds its spin perturbation in the
         static solution only (the spin has no static stiffness: creep acts on its rate),

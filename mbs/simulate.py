@@ -46,9 +46,9 @@ class RunSpec:
     #: Kalker's coefficients at the static wheel load (the linear theory; default: they
     #: follow the wheel load, :class:`mbs.wheel_rail.WheelRailContacts`)
     creep_at_static_load: bool = False
-    #: the rolled wheel's clearance with the sideways motion of its contact point (off
-    #: until a campaign has been run with it: :class:`mbs.wheel_rail.WheelRailContacts`)
-    contact_roll_shift: bool = False
+    #: the rolled wheel's clearance with the sideways motion of its contact point (False:
+    #: the first release's, :class:`mbs.wheel_rail.WheelRailContacts`)
+    contact_roll_shift: bool = True
     #: lateral displacements [m] of bodies (layout names, e.g. ``"M1.ws1"``) added to
     #: the static equilibrium at t = 0: the initial condition of a transient run
     initial_offsets: dict = field(default_factory=dict)

@@ -90,15 +90,15 @@ class WheelRailContacts:
         with load-dependent f23 a load transfer between the wheels turns it into a net
         lateral force the linear theory does not have (docs/theory/linearisation.md).
     roll_shift : bool
-        The clearance of a rolled wheel with the sideways motion of its contact point:
-        rolling by Δφ about the centre moves the wheel surface at the contact, about r
-        below the centre, sideways by about r·Δφ as well as up by lat·Δφ; True reads the
-        centred-pose clearance at the shifted row (exact in the rotation: at the geometry
-        solver's rigid pose every touching slot, tread and flange, is in contact within
-        1 µm up to 9.6 mm of shift on the stand-in wheels). False (the default until a
-        campaign has been run with it) keeps the first release's vertical lat·Δφ only,
-        which leaves a flange 7.5 mm clear at its own rigid contact pose (8.5 mrad of
-        roll) and the tread 0.016–0.05 mm off at 3–6 mm (docs/theory/nonlinear-model.md).
+        The clearance of a rolled wheel with the sideways motion of its contact point
+        (default True): rolling by Δφ about the centre moves the wheel surface at the
+        contact, about r below the centre, sideways by about r·Δφ as well as up by
+        lat·Δφ; the centred-pose clearance is read at the shifted row (exact in the
+        rotation: at the geometry solver's rigid pose every touching slot, tread and
+        flange, is in contact within 1 µm up to 9.6 mm of shift on the stand-in wheels).
+        False is the first release's clearance, the vertical lat·Δφ only, which leaves a
+        flange 7.5 mm clear at its own rigid contact pose (8.5 mrad of roll) and the worn
+        tread 0.016–0.05 mm off at 3–6 mm (docs/theory/nonlinear-model.md).
         Assumed: 2·10⁵ N s/m, ζ ≈ 9 % of the wheel-on-Hertz-spring mode; the rigid
         rails have no pad or ballast damping of their own, and without it the undamped
         ~150 Hz wheel/contact mode can gain energy in impacts (flange, wheel lift).
@@ -106,7 +106,7 @@ class WheelRailContacts:
 
     def __init__(self, wheelsets, creep, mu: float, track,
                  contact_damping: float = 2.0e5, creep_at_static_load: bool = False,
-                 roll_shift: bool = False):
+                 roll_shift: bool = True):
         self.names = [w["name"] for w in wheelsets]
         tables, tab_of = [], []
         for w in wheelsets:

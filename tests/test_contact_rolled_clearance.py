@@ -17,8 +17,8 @@ grid there), the treads within 1 µm while the roll is below 5 mrad and within 1
 10 mrad (the tread profile's own tilt by φ, second order: ~φ²·R/2 with R the relative
 radius of curvature). Tolerances: 5 µm on the tread below 5 mrad of roll, 25 µm
 elsewhere — against a complete miss (0.2 mm) without it. Without it — the first release's
-clearance, still the default until a campaign has been run with the correction — the roll
-only lifts the point by lat·φ: the flange is out of contact at its own rigid pose from
+clearance, the default until 2026-12-22 (``roll_shift=False``) — the roll only lifts the
+point by lat·φ: the flange is out of contact at its own rigid pose from
 6.6 mm of shift (7.5 mm clear at 8 mm), and the worn tread is 16–52 µm off at 3–6 mm;
 that is asserted too, so that the default's error stays on record.
 """
