@@ -13,15 +13,15 @@ theory in both.
 
 Measured (recalibrated original, free rolling, 17-DOF with the roll-rate lateral
 creepage, ``roll_rate_creepage=True``, the exudyn contact's kinematics;
-docs/theory/linearisation.md): worn 375.3 km/h at 9.95 Hz (exudyn) against
-381.7 km/h at 10.03 Hz (17-DOF at 0.1 mm; 463.3 km/h at 3 mm); new 851.9 km/h at 2.70 Hz
-against 862.4 km/h at 2.72 Hz. Tolerance: 6 % on the speed, 5 % on the frequency (the
+docs/theory/linearisation.md; with the rolled-wheel clearance of 2026-12-22): worn 375.9 km/h at 9.95 Hz (exudyn) against
+381.7 km/h at 10.03 Hz (17-DOF at 0.1 mm; 463.3 km/h at 3 mm); new 853.4 km/h at 2.70 Hz
+against 862.4 km/h at 2.72 Hz (851.9 and 375.3 km/h with the first-release clearance). Tolerance: 6 % on the speed, 5 % on the frequency (the
 models differ in the DOFs the 17-DOF model leaves out: wheelset roll and bounce, bogie
 and carbody pitch and bounce, the contact's normal elasticity). The worn result is also
 required to lie nearer the 0.1 mm than the 3 mm linearisation: the amplitude of the
 linearisation is resolved. With Kalker's coefficients held at the static wheel load in the
 exudyn contact, as the 17-DOF model's linear theory has them (``creep_at_static_load``),
-the worn Hopf speed is 381.8 km/h: the 1.7 % left is the load dependence of the spin
+the worn Hopf speed is 382.4 km/h: the 1.7 % left is the load dependence of the spin
 creep force (docs/theory/linearisation.md), so that comparison is held to 0.5 %.
 """
 
