@@ -137,6 +137,20 @@ def creep_law(law, xi_x, xi_y, phi, N, a, b, c11, c22, c23, c33, mu, V, G, p):
 
 
 @numba.njit(cache=True)
+def grid_cell(ys, y0, dy, n):
+    """(row i, weight w) of the linear interpolation at ``ys`` [m] on a uniform grid of
+    ``n`` rows from ``y0`` [m] in steps of ``dy`` [m]: the value is row i × (1 − w) +
+    row i+1 × w, held at the end rows outside the grid (constant time)."""
+    q = (ys - y0) / dy
+    if q <= 0.0:
+        return 0, 0.0
+    if q >= n - 1:
+        return n - 2, 1.0
+    i = int(q)
+    return i, q - i
+
+
+@numba.njit(cache=True)
 def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
     """Resultant wheel/rail force and moment on wheelset ``w`` (track frame) into ``out``,
     its rails into ``rails[w]`` and its per-slot details into ``det[w]``, from its
@@ -207,16 +221,7 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
         ys = y - (yrl if s == 0 else yrr) + h_c * th
         sgn = -1.0 if s == 0 else 1.0
         # constant-time row interpolation on the uniform grid
-        q = (ys - y0) / dy
-        if q <= 0.0:
-            i = 0
-            wt = 0.0
-        elif q >= n - 1:
-            i = n - 2
-            wt = 1.0
-        else:
-            i = int(q)
-            wt = q - i
+        i, wt = grid_cell(ys, y0, dy, n)
         w1m = 1.0 - wt
         # height and roll relative to the centred pose and the (tilted) rails
         dz = z - zmid
@@ -251,16 +256,7 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
                 cd = 1.0
                 sd = 0.0
                 shift = 0.0
-            qc = (ys + shift - y0) / dy
-            if qc <= 0.0:
-                ic = 0
-                wc = 0.0
-            elif qc >= n - 1:
-                ic = n - 2
-                wc = 1.0
-            else:
-                ic = int(qc)
-                wc = qc - ic
+            ic, wc = grid_cell(ys + shift, y0, dy, n)
             g0 = tab[ic, c[0]]
             g1 = tab[ic + 1, c[0]]
             if g0 >= EMPTY_GAP or g1 >= EMPTY_GAP:
