@@ -51,34 +51,37 @@ def test_page_from_a_real_linear_run(results_page, tmp_path):
 
 def test_also_run_replaces_an_analysis_of_a_design_in_the_paper_table(results_page,
                                                                      tmp_path):
-    """A second run's cases replace the main run's of the same analysis and design in the
-    paper table (a rerun in another bracket), the page says so and shows both provenances,
-    and the regeneration command names both runs."""
+    """A second run's cases replace the main run's of the same analysis, design and axis
+    values in the paper table (a rerun in another bracket) and add the others, the page
+    says so and shows both provenances, and the regeneration command names both runs."""
     from validation.campaign.nightly import run_nightly
     runs = {}
-    for name, designs, wheel in (("main", '["original", "case1"]', "worn"),
-                                 ("extra", '["case1"]', "new")):
+    for name, designs, wheel in (("main", '["original", "case1"]', '"worn"'),
+                                 ("extra", '["case1"]', '["new", "worn"]')):
         camp = tmp_path / f"{name}.toml"
         camp.write_text(textwrap.dedent(f"""
             [campaign]
             name = "{name}"
             designs = {designs}
             [analyses.linear]
-            wheel = "{wheel}"
+            wheel = {wheel}
             """))
         runs[name] = tmp_path / "runs" / name
         assert run_nightly(str(camp), out=str(runs[name]), workers=1, progress=False,
                            log=lambda m: None) == 0
     records, replaced = results_page.merged_records(runs["main"], [runs["extra"]])
     got = {(r["case"]["design"], r["case"]["options"]["wheel"]) for r in records}
-    assert got == {("original", "worn"), ("case1", "new")}
-    assert list(replaced) == [("linear", "case1")]
+    # the same case (case1, worn) replaced, another wheel added: no case twice
+    assert got == {("original", "worn"), ("case1", "worn"), ("case1", "new")}
+    assert len(records) == 3
+    assert sorted(replaced) == [("linear", "case1", (("wheel", "new"),)),
+                                ("linear", "case1", (("wheel", "worn"),))]
     cmds = ["railval nightly main.toml --out runs/main",
             "railval nightly extra.toml --out runs/extra"]
     page = results_page.results_page(runs["main"], cmds, "docs/results/x.md",
                                       also=[runs["extra"]])
     assert "## The paper table: railval beside the paper" in page
-    assert "linear of case1 from run `" in page
+    assert "linear of case1 (wheel=new) from run `" in page
     assert page.count("| code revision") == 2
     assert ("python docs/scripts/results_page.py runs/main --also runs/extra --out "
             "docs/results/x.md") in page

@@ -14,11 +14,11 @@ rendered by the same function), and the paper table
 records. No machine path is written into the page.
 
 ``--also RUN_DIR`` (repeatable) names further runs whose cases replace the main run's
-cases of the same analysis and design in the paper table (e.g. a rerun of one design's
-critical speeds in another bracket); their provenance is shown too, and the page says
-which of its figures come from which run::
+cases of the same analysis, design and axis values in the paper table (e.g. a rerun of
+one design's critical speed in another bracket, ``outside-brackets.toml``); their
+provenance is shown too, and the page says which of its figures come from which run::
 
-    python docs/scripts/results_page.py runs/default --also runs/case1-series \
+    python docs/scripts/results_page.py runs/default --also runs/outside-brackets \
         --out docs/results/default.md
 """
 
@@ -103,19 +103,25 @@ def regenerate_command(command, page: str) -> str:
     return f"python docs/scripts/results_page.py {run_of(commands[0])}{also}{extra}{quoted}"
 
 
+def _case_key(rec) -> tuple:
+    """(analysis, design, axis values) of a case record: what a rerun replaces."""
+    case = rec["case"]
+    return (case["analysis"], case["design"],
+            tuple(sorted((k, str(v)) for k, v in (case.get("axes") or {}).items())))
+
+
 def merged_records(run_dir: Path, also=()) -> tuple[list, dict]:
     """The case records of ``run_dir`` with those of each run in ``also`` replacing its
-    records of the same (analysis, design); returns (records, {(analysis, design): run
-    id} of the replaced ones)."""
+    records of the same analysis, design and axis values (method, wheel, speed …);
+    returns (records, {(analysis, design, axes): run id} of the replaced or added ones)."""
     from validation.campaign.store import RunStore
     records = RunStore.open(run_dir).records()
     replaced = {}
     for extra in also:
         store = RunStore.open(extra)
         new = store.records()
-        keys = {(r["case"]["analysis"], r["case"]["design"]) for r in new}
-        records = [r for r in records
-                   if (r["case"]["analysis"], r["case"]["design"]) not in keys] + new
+        keys = {_case_key(r) for r in new}
+        records = [r for r in records if _case_key(r) not in keys] + new
         replaced.update({k: store.manifest.get("run_id") for k in keys})
     return records, replaced
 
@@ -139,7 +145,8 @@ def paper_section(run_dir: Path, manifest: dict, also=()) -> list:
            "gives the improvements of CASE I and CASE II over the original.", ""]
     if replaced:
         out += ["Figures from another run: " + "; ".join(
-            f"{a} of {d} from run `{rid}`" for (a, d), rid in sorted(replaced.items()))
+            f"{a} of {d}" + (f" ({', '.join(f'{k}={v}' for k, v in axes)})" if axes else "")
+            + f" from run `{rid}`" for (a, d, axes), rid in sorted(replaced.items()))
             + " (its provenance below).", ""]
     return out + [to_markdown(table), ""]
 
@@ -208,7 +215,8 @@ def main(argv=None) -> int:
                              "the commands of the --also runs, in their order")
     parser.add_argument("--also", type=Path, action="append", default=[],
                         help="a further run whose cases replace the main run's of the same "
-                             "analysis and design in the paper table (repeatable)")
+                             "analysis, design and axis values in the paper table "
+                             "(repeatable)")
     args = parser.parse_args(argv)
     for run in (args.run_dir, *args.also):
         if not (run / "manifest.json").is_file():
