@@ -132,9 +132,11 @@ def paper_table(metrics, designs: list, reference: str = "original",
         {d: (None if any(shares[k][d] is None for k in shares) else
              " / ".join(f"{100 * shares[k][d]:.0f}" for k in shares)) for d in designs})
     for law in LAWS:
+        # the default law's cases carry no creep_law qualifier (left out at its default)
+        q = None if law == DEFAULT_LAW else law
         row(f"nonlinear critical speed, worn wheel, ramp + bisection, {law} creep", "km/h",
             {d: _pick(metrics, laws_analysis, "critical_speed_kmh", d, method="ramp",
-                      wheel="worn", creep_law=law) for d in designs})
+                      wheel="worn", creep_law=q) for d in designs})
 
     ext = extremes(metrics, "iso2631_lateral_ms2", designs, reference, "lower",
                    analysis=comfort_analysis)
