@@ -73,6 +73,7 @@ nav:
       - The linearised exudyn model and the 17-DOF model: theory/linearisation.md
   - Gallery: gallery.md
   - Results:
+      - The default campaign, with the paper table: results/default.md
       - The quick campaign: results/index.md
       - Critical speeds of the other designs: results/new-designs.md
       - The Cooperrider campaign: results/cooperrider.md

@@ -42,7 +42,9 @@ PAGE_CHECK = """
                                                                   () => false)));
   const view = document.documentElement.clientWidth;
   const tables = Array.from(document.querySelectorAll('table'));
-  const right = tables.map(t => t.getBoundingClientRect().right);
+  // a table in its width-limited box may scroll inside it (counted below): what must
+  // stay within the window is the box (or a table without one)
+  const right = tables.map(t => (t.closest('.table-box') || t).getBoundingClientRect().right);
   const boxes = Array.from(document.querySelectorAll('.table-box'));
   return {
     title: document.title,
