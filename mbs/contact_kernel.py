@@ -229,6 +229,17 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
         roll0 = tab[i, ROLL_COLUMN] * w1m + tab[i + 1, ROLL_COLUMN] * wt
         # the wheel's shift rate relative to its rail
         ys_t = vy - V * (rl[4] if s == 0 else rl[5]) + h_c * th_t
+        # the rotations of the rolled-wheel clearance, one per side (both slots use them)
+        if roll_shift:
+            c0 = math.cos(roll0)
+            s0 = math.sin(roll0)
+            cd = math.cos(dphi)
+            sd = math.sin(dphi)
+        else:
+            c0 = 1.0
+            s0 = 0.0
+            cd = 1.0
+            sd = 0.0
         for k in range(2):
             c = cols[s, k]
             vert = tab[i, c[2]] * w1m + tab[i + 1, c[2]] * wt
@@ -241,20 +252,14 @@ def wheelset_forces(w, tabs, cols, track, par, wsp, idx, kin, out, det, rails):
             # (docs/theory/nonlinear-model.md); (lb, vb): the rigid-pose point turned
             # back by its pose's roll
             if roll_shift:
-                c0 = math.cos(roll0)
-                s0 = math.sin(roll0)
                 lb = lat_r * c0 + vert * s0
                 vb = vert * c0 - lat_r * s0
-                cd = math.cos(dphi)
-                sd = math.sin(dphi)
                 shift = lb * (cd - 1.0) - vb * sd
             else:
                 # the first release's clearance: the roll lifts the point by lat·dphi
                 # and does not move it sideways (off by r·dphi·tan γ: mm at a flange)
                 lb = 0.0
                 vb = 0.0
-                cd = 1.0
-                sd = 0.0
                 shift = 0.0
             ic, wc = grid_cell(ys + shift, y0, dy, n)
             g0 = tab[ic, c[0]]
