@@ -844,8 +844,14 @@ class VehicleModel:
                                               self.exu.OutputVariableType.Coordinates))
         return np.concatenate([q[:3], self.track_angles(name, q[3:6])])
 
-    def run(self, t_end: float, static: bool = True):
+    def run(self, t_end: float, static: bool = True, stop=None):
         """Integrate to ``t_end`` [s]; return a :class:`RunResult`.
+
+        ``stop(t, q)`` (optional): called at every safeguard check (each
+        ``Safeguards.check_period_s``, after the checks passed) with the time [s] and the
+        coordinate vector; a non-empty string it returns ends the run there with status
+        ``ok`` (an analysis that has its answer, e.g. a run that has decayed), and
+        ``result.meta["stopped_early"]`` holds the time and that string.
 
         Every step checks for non-finite or runaway coordinates (→ ``diverged``), and for
         derailment (→ ``derailed``): Y/Q above the Nadal limit over
@@ -869,7 +875,7 @@ class VehicleModel:
         speed = self.speed
         nadal = self.nadal
         climb = {name: 0.0 for name in contacts.names}
-        state = {"t_prev": 0.0, "event": None}
+        state = {"t_prev": 0.0, "event": None, "stopped": None}
         max_disp = guards.max_displacement_m
 
         ode2 = {name: self.mbs.GetNodeODE2Index(self.nodes[name]) for name in body_names}
@@ -934,6 +940,11 @@ class VehicleModel:
                 return False
             if bump is not None:
                 bump(q)
+            if stop is not None:
+                why = stop(t, q)
+                if why:
+                    state["stopped"] = (t, str(why))
+                    return False
             return True
 
         mbs.SetPreStepUserFunction(pre_step)
@@ -964,8 +975,12 @@ class VehicleModel:
             status, t_ev, body, why = ("ok", t_reached, None, None)
         self.status = status
         from mbs.results import collect_result
-        return collect_result(self, status=status, event_time=t_ev, event_body=body,
-                              reason=why, wall_time_s=wall, t_end=t_end)
+        result = collect_result(self, status=status, event_time=t_ev, event_body=body,
+                                reason=why, wall_time_s=wall, t_end=t_end)
+        if state["stopped"] is not None and status == "ok":
+            result.meta["stopped_early"] = {"time_s": float(state["stopped"][0]),
+                                            "reason": state["stopped"][1]}
+        return result
 
 
 def _first_bad_body(model: VehicleModel, q: np.ndarray) -> str:

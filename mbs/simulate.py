@@ -140,15 +140,19 @@ def run_duration(track, spec: RunSpec) -> float:
     return spec.speed.time_for_distance(x1 - x0 + 1.0)
 
 
-def simulate(design, track, spec: RunSpec):
-    """Build and run; the :class:`~mbs.results.RunResult` carries its provenance."""
+def simulate(design, track, spec: RunSpec, stop=None):
+    """Build and run; the :class:`~mbs.results.RunResult` carries its provenance.
+
+    ``stop`` (optional): a function of the built model returning the ``stop(t, q)``
+    test of :meth:`mbs.model.VehicleModel.run` (a run that ends when an analysis has its
+    answer; ``result.meta["stopped_early"]`` then says when and why)."""
     from railval.provenance import provenance
 
     model = build_model(design, track, spec)
     duration = run_duration(track, spec)
     try:
         model.displace(spec.initial_offsets)
-        result = model.run(duration)
+        result = model.run(duration, stop=None if stop is None else stop(model))
     finally:
         model.release()
     result.meta.update(provenance(

@@ -16,6 +16,16 @@
 * :func:`run_cases` drives either backend with progress (a tqdm bar on a terminal, plain
   periodic lines in a log, :class:`PlainProgress`) and calls ``on_done``
   for every finished case (in the parent, which alone writes the run folder).
+
+Cores of a case: a case gets one core (:func:`core_allowance` is 1). When no case is
+left to start and fewer cases run than there are slots, :func:`run_cases` gives the idle
+slots' cores to the running cases (:func:`share_idle_cores`: one by one, the longest
+running first) and the :class:`LocalBackend` tells each worker its allowance through a
+shared integer of its slot, read by :func:`core_allowance` in the worker whenever the
+case is about to start an independent run (``validation.stability.parallel.run_tasks``).
+No new case can claim a slot then (none is pending), so the machine is never
+oversubscribed; a worker that is killed holds nothing (the parent alone writes the
+integers). Inline and Dask cases keep one core.
 """
 
 from __future__ import annotations
@@ -32,6 +42,36 @@ from validation.campaign import registry
 #: thread counts of numerical libraries in worker processes (one case = one core)
 _THREAD_ENV = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 _POLL_S = 0.5
+#: the core allowance of this worker process (a slot's shared integer), None: 1
+_ALLOWANCE = None
+
+
+def core_allowance() -> int:
+    """Cores the case running in this process may use now (1 unless the executor gave it
+    the cores of idle slots; see the module docstring)."""
+    a = _ALLOWANCE
+    if a is None:
+        return 1
+    try:
+        return max(1, int(a.value))
+    except (AttributeError, ValueError):
+        return 1
+
+
+def share_idle_cores(running: list, capacity: int, pending: int) -> dict:
+    """Cores per running case: one each, and when nothing is ``pending`` the
+    ``capacity`` left over shared out one by one, in the order of ``running`` (the
+    earliest started first). Never more than ``capacity`` in total."""
+    out = {h: 1 for h in running}
+    if pending or not running:
+        return out
+    spare = max(0, int(capacity) - len(running))
+    i = 0
+    while spare > 0:
+        out[running[i % len(running)]] += 1
+        spare -= 1
+        i += 1
+    return out
 
 
 def _utc() -> str:
@@ -77,10 +117,13 @@ def timeout_result(case: dict, limit_s: float, elapsed_s: float) -> dict:
     return result
 
 
-def _worker_init() -> None:
+def _worker_init(allowance=None) -> None:
     """Worker set-up: one thread per numerical library; Ctrl-C and SIGTERM are the
     parent's to handle (it stops the workers), so an interrupted run never records a
-    case as failed because its worker caught the signal first."""
+    case as failed because its worker caught the signal first; ``allowance``: the slot's
+    shared core count (:func:`core_allowance`)."""
+    global _ALLOWANCE
+    _ALLOWANCE = allowance
     for key in _THREAD_ENV:
         os.environ.setdefault(key, "1")
     os.environ.setdefault("MPLBACKEND", "Agg")
@@ -94,8 +137,11 @@ def _worker_init() -> None:
 class _Slot:
     def __init__(self, context):
         from concurrent.futures import ProcessPoolExecutor
+        #: the worker's core allowance, written by the parent only (no lock: a killed
+        #: worker cannot leave it held)
+        self.cores = context.RawValue("i", 1)
         self.pool = ProcessPoolExecutor(max_workers=1, mp_context=context,
-                                        initializer=_worker_init)
+                                        initializer=_worker_init, initargs=(self.cores,))
         self.pid = self.pool.submit(os.getpid).result()
         self.future = None
 
@@ -131,9 +177,17 @@ class LocalBackend:
             if slot is None:
                 slot = self._slots[i] = _Slot(self._context)
             if slot.future is None:
+                slot.cores.value = 1
                 slot.future = slot.pool.submit(execute_case, case, target)
                 return i
         raise RuntimeError("no free slot")
+
+    def set_cores(self, cores: dict) -> None:
+        """Tell each running case (handle → cores) how many cores it may use."""
+        for h, n in cores.items():
+            slot = self._slots[h]
+            if slot is not None:
+                slot.cores.value = int(n)
 
     def wait(self, handles, timeout: float):
         """Finished handles → result (an exception from a dead worker becomes ``failed``)."""
@@ -403,6 +457,9 @@ def run_cases(cases: list, backend, on_done, *, targets: dict, time_limit_s=None
                 case, start, limit = inflight.pop(handle)
                 backend.kill(handle)
                 finished.append((case, timeout_result(case, limit, now - start)))
+            if hasattr(backend, "set_cores") and inflight:
+                order = sorted(inflight, key=lambda h: inflight[h][1])
+                backend.set_cores(share_idle_cores(order, backend.capacity, len(pending)))
             for case, result in finished:
                 on_done(case, result)
                 counts[result["status"]] = counts.get(result["status"], 0) + 1

@@ -384,7 +384,8 @@ class RampdownResult:
 
 def rampdown_vanishing_speed(y, fs: float, speed_m_s, threshold_m: float = AMPLITUDE_FLOOR_M,
                              *, f_range: tuple[float, float] = F_RANGE_HZ,
-                             tile_periods: float = 2.0) -> RampdownResult:
+                             tile_periods: float = 2.0,
+                             f0_samples: int | None = None) -> RampdownResult:
     """Speed at which the oscillation envelope of a slowly decelerating run falls below
     ``threshold_m`` for good.
 
@@ -405,6 +406,9 @@ def rampdown_vanishing_speed(y, fs: float, speed_m_s, threshold_m: float = AMPLI
         Running speed [m/s] per sample (or a scalar, which makes little sense here).
     threshold_m : float
         Envelope threshold [m] (default 0.5 mm).
+    f0_samples : int, optional
+        Samples the hunting frequency is taken from (default: the first quarter of the
+        record; a record ended early passes the quarter of the record it would have had).
     """
     src = "validation.stability.limit_cycle.rampdown_vanishing_speed"
     y = finite_record(y, "y", src)
@@ -416,7 +420,8 @@ def rampdown_vanishing_speed(y, fs: float, speed_m_s, threshold_m: float = AMPLI
     if v.shape != y.shape or not np.all(np.isfinite(v)):
         raise InputError(src, "speed_m_s", f"array of shape {v.shape}",
                          f"finite speeds in m/s, one per sample ({y.size})")
-    f0 = dominant_frequency(y[: max(8, y.size // 4)], fs, f_range)
+    n0 = max(8, y.size // 4) if f0_samples is None else max(8, int(f0_samples))
+    f0 = dominant_frequency(y[:n0], fs, f_range)
     osc = remove_drift(y, fs, f0 / tile_periods, method="highpass")
     t_env, env = tile_envelope(osc, fs, tile_periods / f0)
     t = np.arange(y.size) / fs

@@ -124,12 +124,12 @@ from validation.stability.limit_cycle import bifurcation_table, nonlinear_critic
 from railval.checks import checked_number
 from railval.units import KMH
 from validation.stability.results import CriterionSpeed, CriticalSpeedResult, en14363_detail, fired_text, limit_cycle_criterion, max_ratios, with_linear, analysis_provenance, en14363_definition, en14363_from_runs, limit_cycle_definition, linear_criteria
-from validation.stability.runs import (RampdownRun, from_above_run, leading_table_jumps,
-                                       ramp_run, rampdown_run)
+from validation.stability.runs import (RampdownRun, from_above_chain, from_above_run,
+                                       leading_table_jumps, ramp_run, rampdown_run)
 #: lower starts tried after a ramp-down a safeguard stopped (derailed, diverged)
 RAMPDOWN_RETRIES = 2
 
-from validation.stability.settings import APPROACH_RATE_M_S2, BIFURCATION_POINTS, COARSE_TOLERANCE_M_S, DEFAULT_BRACKET_KMH, HUNT_S, METHODS, RAMPDOWN_RATES_M_S2, CriticalSpeedOptions, StabilitySettings, TOLERANCE_M_S
+from validation.stability.settings import APPROACH_RATE_M_S2, BIFURCATION_POINTS, COARSE_TOLERANCE_M_S, DEFAULT_BRACKET_KMH, HUNT_S, METHODS, RAMPDOWN_RATES_M_S2, SEARCH_RULES, CriticalSpeedOptions, StabilitySettings, TOLERANCE_M_S
 
 
 def _bracket(settings, speed_min_m_s, speed_max_m_s, src):
@@ -148,21 +148,58 @@ def _progress(total, desc, enabled):
     return tqdm(total=total, desc=desc, unit="run", disable=not enabled, leave=False)
 
 
-def bisect_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
-                 words: tuple = ("unstable", "stable")) -> tuple:
-    """Bisection on speed for the lowest speed whose run is ``unstable``.
+def seed_from_speeds(speeds, lo: float, hi: float, tol: float) -> tuple | None:
+    """The seed bracket [m/s] of a search from reference speeds (the linear critical
+    speeds): from the lowest to the highest of those that are given, at least 4 ×
+    ``tol`` wide (widened evenly), inside [``lo``, ``hi``]; None without a speed."""
+    s = sorted(float(v) for v in speeds if v is not None and math.isfinite(float(v)))
+    if not s:
+        return None
+    a, b = s[0], s[-1]
+    if b - a < 4.0 * tol:
+        c = 0.5 * (a + b)
+        a, b = c - 2.0 * tol, c + 2.0 * tol
+    a = min(max(a, lo), hi)
+    b = min(max(b, lo), hi)
+    if b - a < 4.0 * tol:               # squeezed against an end of the bracket
+        a, b = (max(lo, b - 4.0 * tol), b) if b >= hi else (a, min(hi, a + 4.0 * tol))
+    return a, b
+
+
+def search_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
+                 words: tuple = ("unstable", "stable"), seed: tuple | None = None,
+                 indicator=None, rule: str = "bisection") -> tuple:
+    """The lowest speed whose run is ``unstable`` inside [``lo``, ``hi``], to within
+    ``tol``.
 
     ``run_at(v)`` makes (or fakes, in tests) the run at speed ``v`` [m/s];
     ``unstable(run)`` judges it. Runs in ``known`` (from an earlier search on the same
     settings) are reused at their speeds and narrow the bracket: the lowest known unstable
     speed inside it becomes its top, the highest known stable speed below that its bottom.
-    The lower end must be stable and the upper unstable (else the critical speed lies
-    outside: ``None``); then halve until hi − lo <= ``tol``.
+
+    The bracket: [``lo``, ``hi``], or the ``seed`` bracket [a, b] inside it — widened
+    where an end has the wrong verdict: a lower end seen unstable becomes the upper end
+    and the lower end moves down by the bracket's width (doubled at every step), at most
+    to ``lo``; an upper end seen stable becomes the lower end and the upper end moves up
+    likewise, at most to ``hi``. If ``lo`` itself is unstable (or ``hi`` stable) the
+    critical speed lies outside: ``None``, as without a seed. So a seed changes where the
+    search starts, never what it accepts: a stable lower and an unstable upper end.
+
+    Then, while hi − lo > ``tol``, one run inside: ``rule="bisection"`` at the middle;
+    ``rule="itp"`` the ITP rule (Oliveira & Takahashi, ACM TOMS 47(1) 2020, κ1 = 0.2 /
+    initial width, κ2 = 2, n0 = 1): the regula-falsi point of ``indicator(run)`` (a number
+    < 0 for a stable and > 0 for an unstable run, None where it has none, e.g. a run a
+    safeguard stopped; where either end has none, or its sign contradicts the verdict, the
+    middle), truncated toward the middle and projected into the minmax interval around
+    it, so it never needs more than one run beyond bisection's ⌈log2(width/tol)⌉.
 
     Returns ``(critical_speed_m_s | None, bracket, runs made, note)``: the critical speed
     is ``hi``, the lowest speed seen unstable (the true value lies in (lo, hi]); the
     bracket is ``(None, lo)`` / ``(hi, None)`` when it lies below / above. ``words``
-    name the two verdicts in the note."""
+    name the two verdicts in the note. Assumes one change of verdict in [lo, hi] (as any
+    bracketing search)."""
+    if rule not in ("bisection", "itp"):
+        raise InputError("search_speed", "rule", rule, "'bisection' or 'itp'")
     bad_word, good_word = words
     seen = {float(r.speed_m_s): r for r in known}
     made = []
@@ -175,29 +212,116 @@ def bisect_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
             made.append(r)
         return r
 
-    if unstable(get(lo)):
-        return None, (None, lo), made, (f"{bad_word} already at the lower bracket end "
-                                        f"{lo / KMH:.1f} km/h: the critical speed lies "
-                                        "below the bracket")
-    if not unstable(get(hi)):
-        return None, (hi, None), made, (f"{good_word} at the upper bracket end "
-                                        f"{hi / KMH:.1f} km/h: the critical speed lies "
-                                        "above the bracket")
-    inside = sorted((r for v, r in seen.items() if lo < v < hi), key=lambda r: r.speed_m_s)
+    a, b = (lo, hi) if seed is None else (min(max(seed[0], lo), hi),
+                                          min(max(seed[1], lo), hi))
+    if not b > a:
+        a, b = lo, hi
+    w = b - a
+    while unstable(get(a)):
+        if a <= lo:
+            return None, (None, lo), made, (f"{bad_word} already at the lower bracket end "
+                                            f"{lo / KMH:.1f} km/h: the critical speed lies "
+                                            "below the bracket")
+        a, b = max(lo, a - w), a
+        w *= 2.0
+    while not unstable(get(b)):
+        if b >= hi:
+            return None, (hi, None), made, (f"{good_word} at the upper bracket end "
+                                            f"{hi / KMH:.1f} km/h: the critical speed lies "
+                                            "above the bracket")
+        a, b = b, min(hi, b + w)
+        w *= 2.0
+    inside = sorted((r for v, r in seen.items() if a < v < b), key=lambda r: r.speed_m_s)
     bad = [r.speed_m_s for r in inside if unstable(r)]
     if bad:
-        hi = min(bad)
-    good = [r.speed_m_s for r in inside if r.speed_m_s < hi and not unstable(r)]
+        b = min(bad)
+    good = [r.speed_m_s for r in inside if r.speed_m_s < b and not unstable(r)]
     if good:
-        lo = max(good)
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        if unstable(get(mid)):
-            hi = mid
+        a = max(good)
+    if rule == "bisection":
+        while b - a > tol:
+            mid = 0.5 * (a + b)
+            if unstable(get(mid)):
+                b = mid
+            else:
+                a = mid
+    else:
+        a, b = _itp(get, unstable, indicator, a, b, tol)
+    return b, (a, b), made, (f"lowest speed seen {bad_word} {b / KMH:.2f} km/h; "
+                             f"highest {good_word} {a / KMH:.2f} km/h")
+
+
+def _itp(get, unstable, indicator, a, b, tol, kappa2: float = 2.0, n0: int = 1):
+    """The ITP iterations of :func:`search_speed` on [a, b] (a stable, b unstable known)
+    until b − a <= tol; returns the final (a, b)."""
+    eps = 0.5 * tol
+    width0 = b - a
+    if width0 <= tol:
+        return a, b
+    n_max = math.ceil(math.log2(width0 / (2.0 * eps)) - 1e-12) + n0
+    kappa1 = 0.2 / width0
+
+    def value(v, want_positive):
+        if indicator is None:
+            return None
+        g = indicator(get(v))
+        if g is None or not math.isfinite(g) or (g > 0) != want_positive or g == 0:
+            return None
+        return float(g)
+
+    fa, fb = value(a, False), value(b, True)
+    j = 0
+    while b - a > tol:
+        x_half = 0.5 * (a + b)
+        r = max(0.0, eps * 2.0 ** (n_max - j) - 0.5 * (b - a))
+        delta = kappa1 * (b - a) ** kappa2
+        x_f = x_half if fa is None or fb is None else (b * fa - a * fb) / (fa - fb)
+        sigma = 1.0 if x_half >= x_f else -1.0
+        x_t = x_f + sigma * delta if delta <= abs(x_half - x_f) else x_half
+        x = x_t if abs(x_t - x_half) <= r else x_half - sigma * r
+        x = min(max(x, a + 1e-9 * width0), b - 1e-9 * width0)
+        if unstable(get(x)):
+            b, fb = x, value(x, True)
         else:
-            lo = mid
-    return hi, (lo, hi), made, (f"lowest speed seen {bad_word} {hi / KMH:.2f} km/h; "
-                                f"highest {good_word} {lo / KMH:.2f} km/h")
+            a, fa = x, value(x, False)
+        j += 1
+    return a, b
+
+
+def bisect_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
+                 words: tuple = ("unstable", "stable")) -> tuple:
+    """:func:`search_speed` by bisection from the whole bracket (the search before
+    issue 19's seeds and interpolation)."""
+    return search_speed(run_at, unstable, lo, hi, tol, known, words)
+
+
+def limit_cycle_indicator(settings: StabilitySettings):
+    """The ITP indicator of the limit-cycle verdict: min(ln(A_late / floor),
+    ln((A_late/A_early) / sustain ratio)) — negative exactly when the classifier says
+    decaying — from the run's classifier numbers (None for a run a safeguard stopped or
+    a contact-jump cycle, whose verdict the numbers do not carry). Near the onset the
+    late amplitude of a decaying run is A0·exp(σ T), σ linear in speed, so its
+    logarithm is close to linear in speed there."""
+    floor, sustain = settings.amplitude_floor_m, settings.sustain_ratio
+
+    def g(run):
+        a, ratio = run.amplitude_late_m, run.late_to_early_ratio
+        if run.status != "ok" or run.verdict == "contact_jump_cycle" or a is None \
+                or ratio is None or not (a > 0) or not (ratio > 0) or not math.isfinite(ratio):
+            return None
+        return min(math.log(a / floor), math.log(ratio / sustain))
+    return g
+
+
+def en14363_indicator(run):
+    """The ITP indicator of the EN 14363 verdict: ln of the larger of the two r.m.s./limit
+    ratios (positive exactly when a limit is exceeded); None for a run a safeguard stopped
+    or without both ratios."""
+    if run.status != "ok":
+        return None
+    ratios = [(getattr(run, k) or {}).get("ratio") for k in ("sum_y", "bogie_frame")]
+    ratios = [x for x in ratios if x is not None and x > 0 and math.isfinite(x)]
+    return math.log(max(ratios)) if ratios else None
 
 
 def _flips(runs, unstable) -> int:
@@ -211,9 +335,11 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
                         tolerance_m_s: float = TOLERANCE_M_S, progress: bool = False,
                         include_linear: bool = True, en14363: bool = True,
                         en14363_speed_max_m_s: float | None = None,
-                        run_at=None) -> CriticalSpeedResult:
-    """Nonlinear critical speed by the ramp method and bisection (module docstring), and
-    the EN 14363 instability speed by a second bisection on the same runs.
+                        run_at=None, seed_bracket: bool = True, search: str = "itp",
+                        early_stop: bool = True, seed_speeds=None,
+                        known_runs=()) -> CriticalSpeedResult:
+    """Nonlinear critical speed by the ramp method (module docstring), and the EN 14363
+    instability speed by a second search on the same runs.
 
     Parameters
     ----------
@@ -228,6 +354,23 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
         of the limit-cycle search are reused and narrow its bracket
         [speed_min, ``en14363_speed_max_m_s``] (default: the bracket top); the runs it
         adds carry ``search = "en14363"``.
+    seed_bracket : bool
+        Start the limit-cycle search from the bracket between the linear critical speeds
+        (:func:`seed_from_speeds` of the Hopf speed of the linearised exudyn model and the
+        17-DOF speed, when ``include_linear``; or ``seed_speeds``), widened as
+        :func:`search_speed` says; and the EN 14363 search from the runs made (its lower
+        end the highest speed seen within the limits below the lowest seen exceeding
+        them, its upper end that speed or ``en14363_speed_max_m_s``). False: both from
+        the whole bracket.
+    search : str
+        ``"itp"`` or ``"bisection"`` (:func:`search_speed`); the indicators are
+        :func:`limit_cycle_indicator` and :func:`en14363_indicator`.
+    early_stop : bool
+        Runs end once decayed (:func:`validation.stability.runs.decay_stop`).
+    seed_speeds : sequence of float, optional
+        Reference speeds [m/s] for the seed instead of the linear ones.
+    known_runs : sequence of StabilityRun
+        Runs already made on these settings (reused, not repeated).
     run_at : callable, optional
         ``run_at(design, speed_m_s, settings) -> StabilityRun`` instead of
         :func:`ramp_run` (synthetic runs in tests).
@@ -241,34 +384,63 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
     if en14363 and not en_hi > lo:
         raise InputError(src, "en14363_speed_max_m_s", en_hi,
                          f"a speed above speed_min ({lo:g} m/s)")
-    make = ramp_run if run_at is None else run_at
-    n_total = 2 + max(0, math.ceil(math.log2((hi - lo) / tol)))
-    runs = []
+    if search not in SEARCH_RULES:
+        raise InputError(src, "search", search, "one of " + ", ".join(SEARCH_RULES))
+    if run_at is None:
+        def make(d, v, st):
+            return ramp_run(d, v, st, early_stop=early_stop)
+    else:
+        make = run_at
+    linear = linear_criteria(design, settings, include_linear)
+    seed = None
+    if seed_bracket:
+        refs = (seed_speeds if seed_speeds is not None else
+                [linear[k].speed_m_s for k in ("hopf_linearised", "linear_17dof")]
+                if include_linear else [])
+        seed = seed_from_speeds(refs, lo, hi, tol)
+    span = (hi - lo) if seed is None else (seed[1] - seed[0])
+    n_total = 2 + max(0, math.ceil(math.log2(span / tol)))
+    runs = list(known_runs)
     notes = []
     with _progress(n_total, f"critical speed {design.name}", progress) as bar:
-        def runner(search):
+        def runner(search_name):
             def run(v):
                 r = make(design, v, settings)
-                r.search = search
+                r.search = search_name
                 runs.append(r)
                 bar.update(1)
-                bar.set_postfix_str(f"{search} {v / KMH:.1f} km/h {r.verdict}")
+                bar.set_postfix_str(f"{search_name} {v / KMH:.1f} km/h {r.verdict}")
                 if r.status != "ok":
                     notes.append(f"{v / KMH:.1f} km/h ended {r.status}: counted as not "
                                  "stable")
                 return r
             return run
 
-        crit, bracket, _, lc_note = bisect_speed(runner("limit_cycle"),
-                                                 lambda r: r.unstable, lo, hi, tol,
-                                                 words=("hunting", "stable"))
+        crit, bracket, _, lc_note = search_speed(
+            runner("limit_cycle"), lambda r: r.unstable, lo, hi, tol, known=list(runs),
+            words=("hunting", "stable"), seed=seed,
+            indicator=limit_cycle_indicator(settings), rule=search)
+        if seed is not None:
+            lc_note += (f"; searched from {seed[0] / KMH:.1f}-{seed[1] / KMH:.1f} km/h "
+                        "(the linear critical speeds; widened where an end had the wrong "
+                        f"verdict) inside {lo / KMH:.1f}-{hi / KMH:.1f} km/h")
         notes.insert(0, lc_note)
         en = None
         if en14363:
-            bar.total = bar.total + max(0, math.ceil(math.log2((en_hi - lo) / tol)))
-            v_en, en_bracket, _, en_note = bisect_speed(
+            en_seed = None
+            if seed_bracket:
+                over = [r.speed_m_s for r in runs if r.en14363_exceeded
+                        and lo <= r.speed_m_s <= en_hi]
+                top = min(over) if over else en_hi
+                within = [r.speed_m_s for r in runs if not r.en14363_exceeded
+                          and lo <= r.speed_m_s < top]
+                en_seed = (max(within) if within else lo, top)
+            span = en_hi - lo if en_seed is None else en_seed[1] - en_seed[0]
+            bar.total = bar.total + max(0, math.ceil(math.log2(max(span, tol) / tol)))
+            v_en, en_bracket, _, en_note = search_speed(
                 runner("en14363"), lambda r: r.en14363_exceeded, lo, en_hi, tol,
-                known=list(runs), words=("exceeding", "within the limits"))
+                known=list(runs), words=("exceeding", "within the limits"), seed=en_seed,
+                indicator=en14363_indicator, rule=search)
             en = _en14363_criterion(v_en, en_bracket, runs, en_note)
     vlin, lin_note = with_linear(design, settings, include_linear)
     lc_runs = [r for r in runs if r.search == "limit_cycle"]
@@ -280,7 +452,7 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
                                                       notes[0])}
     if en is not None:
         criteria["en14363"] = en
-    criteria.update(linear_criteria(design, settings, include_linear))
+    criteria.update(linear)
     extra = {}
     jc = sorted((r for r in runs if r.verdict == "contact_jump_cycle"),
                 key=lambda r: r.speed_m_s)
@@ -295,7 +467,9 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
     return CriticalSpeedResult(
         design=design.name, design_hash=design.param_hash(), method="ramp",
         settings=dict(settings.as_dict(), tolerance_m_s=tol,
-                      en14363_speed_max_m_s=en_hi if en14363 else None),
+                      en14363_speed_max_m_s=en_hi if en14363 else None,
+                      seed_bracket_m_s=None if seed is None else list(seed),
+                      search=search, early_stop=early_stop),
         critical_speed_m_s=crit, note="; ".join(notes), runs=runs, bracket_m_s=bracket,
         linear_critical_speed_m_s=vlin, linear_note=lin_note, criteria=criteria,
         extra=extra,
@@ -327,19 +501,32 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
                             rates_m_s2=RAMPDOWN_RATES_M_S2, hunt_s: float = HUNT_S,
                             speed_max_m_s: float | None = None,
                             progress: bool = False,
-                            include_linear: bool = True) -> CriticalSpeedResult:
+                            include_linear: bool = True, seed_bracket: bool = True,
+                            search: str = "itp",
+                            early_stop: bool = True) -> CriticalSpeedResult:
     """Critical speed by speed ramp-down from hunting at each of ``rates_m_s2`` (module
     docstring). ``critical_speed_m_s`` is the vanishing speed at the slowest rate;
     ``extra["rate_sensitivity_m_s"]`` the spread of the vanishing speeds over the rates.
 
     ``speed_end_m_s`` defaults to the bottom of the wheel's bracket. ``speed_start_m_s``
-    defaults to a sustained hunting state found first: a coarse ramp bisection (tolerance
-    :data:`COARSE_TOLERANCE_M_S`) in [``speed_end_m_s``, ``speed_max_m_s``] (default: the
-    wheel's bracket top), and the highest of its speeds whose run held a limit cycle and
-    finished ``ok``; its runs are in ``extra["start_search"]``. (Not simply the bracket
-    top: where hunting grows into flange contact the car leaves the contact table and a
-    ramp-down from there ends ``derailed``. If every hunting run of the search was stopped
-    so, there is no hunting state to ramp down from: the result is None and says so.)"""
+    defaults to a sustained hunting state found first: the highest speed of a coarse ramp
+    search (tolerance :data:`COARSE_TOLERANCE_M_S`) in [``speed_end_m_s``,
+    ``speed_max_m_s``] (default: the wheel's bracket top) whose run held a limit cycle
+    and finished ``ok``; its runs are in ``extra["start_search"]``. (Not simply the
+    bracket top: where hunting grows into flange contact the car leaves the contact table
+    and a ramp-down from there ends ``derailed``. If every hunting run of the search was
+    stopped so, there is no hunting state to ramp down from: the result is None and says
+    so.) The search is made only as far as its answer needs: its two ends first (the end
+    speed must decay; when the top holds a limit cycle and finishes ok it is that
+    highest speed, whatever the search inside would find), the search inside only when
+    the top does not or a ramp-down from it is stopped (its lower hunting speeds are the
+    next starts). It needs no EN 14363 search.
+
+    The rates' ramp-downs are independent: they run in parallel where the campaign
+    allows the case more than one core (:func:`validation.stability.parallel.run_tasks`);
+    ``early_stop`` ends each once its hunting has vanished for good
+    (:func:`validation.stability.runs.rampdown_run`); ``seed_bracket`` and ``search`` as
+    :func:`critical_speed_ramp` for the start search."""
     src = "critical_speed_rampdown"
     settings = (settings or StabilitySettings()).checked()
     lo, hi = _bracket(settings, None, speed_max_m_s, src)
@@ -350,12 +537,34 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
         raise InputError(src, "rates_m_s2", rates_m_s2, "at least one deceleration rate")
     extra = {}
     notes = []
+    seeds = ([linear_criteria(design, settings, True)[k].speed_m_s
+              for k in ("hopf_linearised", "linear_17dof")]
+             if (seed_bracket and include_linear) else [])
+
+    def start_search(known=()):
+        """The coarse search: its two ends only (the tolerance is the range) when
+        ``known`` is empty, else the whole search reusing ``known``."""
+        return critical_speed_ramp(
+            design, settings, v1, hi,
+            COARSE_TOLERANCE_M_S if known else max(hi - v1, COARSE_TOLERANCE_M_S),
+            progress=progress, include_linear=False, en14363=False,
+            seed_bracket=seed_bracket and bool(known), seed_speeds=seeds, search=search,
+            early_stop=early_stop, known_runs=known)
+
+    def hunting(res):
+        return sorted((r.speed_m_s for r in res.runs
+                       if r.status == "ok" and r.verdict == "limit_cycle"), reverse=True)
+
+    coarse = None
     if speed_start_m_s is None:
-        coarse = critical_speed_ramp(design, settings, v1, hi, COARSE_TOLERANCE_M_S,
-                                     progress=progress, include_linear=False)
+        coarse = start_search()
+        # the whole search only where the ends do not give the start: the end speed
+        # decays, the top hunts, but the top's run did not hold a limit cycle to the end
+        if coarse.critical_speed_m_s is not None and (not hunting(coarse)
+                                                      or hunting(coarse)[0] < hi):
+            coarse = start_search(coarse.runs)
         extra["start_search"] = coarse
-        held = [r.speed_m_s for r in coarse.runs
-                if r.status == "ok" and r.verdict == "limit_cycle"]
+        held = hunting(coarse)
         why = None
         if not held:
             why = ("no run of the coarse search held a limit cycle without a safeguard "
@@ -377,40 +586,56 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
                 linear_critical_speed_m_s=vlin, linear_note=lin_note, extra=extra,
                 criteria=criteria,
                 provenance=analysis_provenance(design, settings, method="rampdown"))
-        held = sorted(held, reverse=True)
         v0 = held[0]
-        v_coarse = coarse.critical_speed_m_s
+        whole = coarse.settings.get("tolerance_m_s", COARSE_TOLERANCE_M_S) <= COARSE_TOLERANCE_M_S
+        v_coarse = coarse.critical_speed_m_s if whole else None
         extra["start_search_onset_m_s"] = v_coarse
         notes.append(f"start {v0 / KMH:.1f} km/h: the highest speed of the start-state "
-                     "search (a ramp bisection to 10 km/h) whose run held a hunting limit "
-                     "cycle and finished ok; that search's own onset figure ("
-                     + ("none" if v_coarse is None else f"{v_coarse / KMH:.1f} km/h")
-                     + ", the 10 mm ramp at constant speed, ±10 km/h) is a start-state "
-                     "search, not this method's critical speed")
-        fallback = held[1:]
+                     "search (ramp runs at constant speed, to 10 km/h where needed) whose "
+                     "run held a hunting limit cycle and finished ok; " + (
+                         "that search's own onset figure ("
+                         + ("none" if v_coarse is None else f"{v_coarse / KMH:.1f} km/h")
+                         + ", the 10 mm ramp at constant speed, ±10 km/h) is a start-state "
+                         "search, not this method's critical speed" if whole else
+                         "the top of its range held one, so the search inside was not "
+                         "needed (its end speed decays)"))
     else:
         v0 = checked_number(src, "speed_start_m_s", speed_start_m_s, "m/s")
-        fallback = None
     if not v1 < v0:
         raise InputError(src, "speed_end_m_s", v1, f"a speed below the start {v0:g} m/s")
+
+    def fallback():
+        """The lower hunting starts of the coarse search (the whole search, made now if
+        only its ends were), None with a given start."""
+        nonlocal coarse
+        if coarse is None:
+            return None
+        if coarse.settings.get("tolerance_m_s", COARSE_TOLERANCE_M_S) > COARSE_TOLERANCE_M_S:
+            coarse = start_search(coarse.runs)
+            extra["start_search"] = coarse
+            extra["start_search_onset_m_s"] = coarse.critical_speed_m_s
+        return hunting(coarse)[1:]
+
+    from validation.stability.parallel import run_tasks
     runs, tried = [], []
     start = v0
     with _progress(len(rates), f"ramp-down {design.name}", progress) as bar:
         for attempt in range(1 + RAMPDOWN_RETRIES):
-            runs = []
-            for rate in rates:
-                runs.append(rampdown_run(design, rate, start, v1, settings, hunt_s))
-                bar.update(1)
+            runs = run_tasks(rampdown_run, [
+                ((design, rate, start, v1, settings, hunt_s), {"early_stop": early_stop})
+                for rate in rates])
+            bar.update(len(rates))
             stopped = [r for r in runs if r.status != "ok"]
             if not stopped:
                 break
             # a ramp-down a safeguard stopped: report where, and start lower
             worst = max(stopped, key=lambda r: r.event_speed_m_s or 0.0)
             v_event = worst.event_speed_m_s if worst.event_speed_m_s is not None else start
-            if fallback is None:
+            starts = fallback()
+            if starts is None:
                 nxt = min(start, v_event) - COARSE_TOLERANCE_M_S
             else:
-                below = [v for v in fallback if v < min(start, v_event)]
+                below = [v for v in starts if v < min(start, v_event)]
                 nxt = below[0] if below else None
             tried.append({"speed_start_m_s": start, "rate_m_s2": worst.rate_m_s2,
                           "status": worst.status, "event_speed_m_s": v_event,
@@ -469,7 +694,7 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
     return CriticalSpeedResult(
         design=design.name, design_hash=design.param_hash(), method="rampdown",
         settings=dict(settings.as_dict(), rates_m_s2=rates, hunt_s=hunt_s,
-                      speed_start_m_s=v0, speed_end_m_s=v1),
+                      speed_start_m_s=v0, speed_end_m_s=v1, early_stop=early_stop),
         critical_speed_m_s=crit, note="; ".join(notes), runs=runs, bracket_m_s=(v1, v0),
         linear_critical_speed_m_s=vlin, linear_note=lin_note, extra=extra,
         criteria=criteria,
@@ -522,6 +747,12 @@ def _en14363_rampdown(run: RampdownRun) -> CriterionSpeed:
                           detail=dict(ratios, fired=sorted(found)))
 
 
+def _call_task(fn, args, kwargs):
+    """Run one task: ``fn(*args, **kwargs)`` (``fn`` a module-level function: it pickles
+    into a pool process)."""
+    return fn(*args, **kwargs)
+
+
 def default_bifurcation_speeds(settings: StabilitySettings, speed_min_m_s=None,
                                speed_max_m_s=None, n: int = BIFURCATION_POINTS) -> list:
     """``n`` speeds [m/s] evenly over the bracket (default: the wheel's
@@ -534,13 +765,21 @@ def bifurcation_diagram(design, speeds_m_s=None, settings: StabilitySettings | N
                         speed_start_m_s: float | None = None, hunt_s: float = HUNT_S,
                         approach_rate_m_s2: float = APPROACH_RATE_M_S2,
                         branches=("from_below", "from_above"), progress: bool = False,
-                        include_linear: bool = True) -> CriticalSpeedResult:
+                        include_linear: bool = True, chain_from_above: bool = True,
+                        early_stop: bool = True) -> CriticalSpeedResult:
     """Limit-cycle amplitude of the leading wheelset against speed on both branches.
 
     ``speeds_m_s`` default: :func:`default_bifurcation_speeds` (7 over the bracket).
     ``from_below``: the small ramp (``settings.small_ramp_amplitude_m``) at each speed;
     ``from_above``: hunting at ``speed_start_m_s`` (default: the highest speed), then
-    down to each speed (:func:`from_above_run`). The table
+    down to each speed — with ``chain_from_above`` all points in one run, each held in
+    turn on the way down (:func:`~validation.stability.runs.from_above_chain`), else one
+    run per point from the start speed (:func:`from_above_run`). ``early_stop``: a
+    from_below run (or an unchained from_above run) ends once it has decayed
+    (:func:`~validation.stability.runs.decay_stop`). The from_below runs and the
+    from_above chain are independent: they run in parallel where the campaign allows the
+    case more than one core (:func:`validation.stability.parallel.run_tasks`; the chain,
+    the longest, first). The table
     (:func:`~validation.stability.limit_cycle.bifurcation_table` of the ok runs) is in
     ``extra["table"]``; ``critical_speed_m_s`` is the lowest speed with a limit cycle on
     any branch (:func:`~validation.stability.limit_cycle.nonlinear_critical_speed`)."""
@@ -559,19 +798,37 @@ def bifurcation_diagram(design, speeds_m_s=None, settings: StabilitySettings | N
     if v_top < max(speeds):
         raise InputError(src, "speed_start_m_s", v_top,
                          f"at least the highest speed {max(speeds):g} m/s")
-    runs = []
-    with _progress(len(speeds) * len(branches), f"bifurcation {design.name}", progress) as bar:
-        for branch in branches:
-            for v in speeds:
-                if branch == "from_below":
-                    r = ramp_run(design, v, settings, settings.small_ramp_amplitude_m,
-                                 branch="from_below", keep_signal=True)
-                else:
-                    r = from_above_run(design, v, v_top, settings, hunt_s,
-                                       approach_rate_m_s2, keep_signal=True)
-                runs.append(r)
-                bar.update(1)
-                bar.set_postfix_str(f"{branch} {v / KMH:.0f} km/h {r.verdict}")
+    from validation.stability.parallel import run_tasks
+    tasks, keys = [], []            # (function, args, kwargs) per task; what it returns
+    if "from_above" in branches and chain_from_above:
+        tasks.append(((from_above_chain, (design, speeds, v_top, settings, hunt_s,
+                                          approach_rate_m_s2), {"keep_signal": True}),))
+        keys.append(("from_above", None))
+    for branch in branches:
+        for v in speeds:
+            if branch == "from_below":
+                tasks.append(((ramp_run, (design, v, settings,
+                                          settings.small_ramp_amplitude_m),
+                               {"branch": "from_below", "keep_signal": True,
+                                "early_stop": early_stop}),))
+            elif not chain_from_above:
+                tasks.append(((from_above_run, (design, v, v_top, settings, hunt_s,
+                                                approach_rate_m_s2),
+                               {"keep_signal": True, "early_stop": early_stop}),))
+            else:
+                continue
+            keys.append((branch, v))
+    with _progress(len(tasks), f"bifurcation {design.name}", progress) as bar:
+        done = run_tasks(_call_task, tasks)
+        bar.update(len(tasks))
+    got = {}
+    for (branch, v), out in zip(keys, done):
+        if v is None:                      # the chain: one run per point, descending
+            for r in out:
+                got[(branch, r.speed_m_s)] = r
+        else:
+            got[(branch, v)] = out
+    runs = [got[(branch, v)] for branch in branches for v in speeds]
     ok = [r for r in runs if r.status == "ok"]
     fs = [1.0 / float(np.median(np.diff(r.t_s))) for r in ok]
     table = bifurcation_table(
@@ -626,7 +883,8 @@ def bifurcation_diagram(design, speeds_m_s=None, settings: StabilitySettings | N
     return CriticalSpeedResult(
         design=design.name, design_hash=design.param_hash(), method="bifurcation",
         settings=dict(settings.as_dict(), speed_start_m_s=v_top, hunt_s=hunt_s,
-                      approach_rate_m_s2=approach_rate_m_s2, branches=list(branches)),
+                      approach_rate_m_s2=approach_rate_m_s2, branches=list(branches),
+                      chain_from_above=chain_from_above, early_stop=early_stop),
         critical_speed_m_s=crit, note="; ".join(notes), runs=runs,
         bracket_m_s=(min(speeds), max(speeds)), linear_critical_speed_m_s=vlin,
         linear_note=lin_note, extra=extra, criteria=criteria,
@@ -646,16 +904,22 @@ def critical_speed(design, options: CriticalSpeedOptions | None = None,
     if o.method == "ramp":
         return critical_speed_ramp(design, st, lo, hi, o.tolerance_m_s, progress=progress,
                                    include_linear=o.include_linear,
-                                   en14363_speed_max_m_s=o.en14363_speed_max_m_s)
+                                   en14363_speed_max_m_s=o.en14363_speed_max_m_s,
+                                   seed_bracket=o.seed_bracket, search=o.search,
+                                   early_stop=o.early_stop)
     if o.method == "rampdown":
         end = lo if o.rampdown_end_m_s is None else o.rampdown_end_m_s
         top = hi if o.rampdown_search_max_m_s is None else o.rampdown_search_max_m_s
         return critical_speed_rampdown(design, st, o.speed_start_m_s, end, o.rates_m_s2,
                                        speed_max_m_s=top, progress=progress,
-                                       include_linear=o.include_linear)
+                                       include_linear=o.include_linear,
+                                       seed_bracket=o.seed_bracket, search=o.search,
+                                       early_stop=o.early_stop)
     if o.method == "bifurcation":
         speeds = (default_bifurcation_speeds(st, lo, hi) if not o.speeds_m_s
                   else list(o.speeds_m_s))
         return bifurcation_diagram(design, speeds, st, o.speed_start_m_s, progress=progress,
-                                   include_linear=o.include_linear)
+                                   include_linear=o.include_linear,
+                                   chain_from_above=o.chain_from_above,
+                                   early_stop=o.early_stop)
     raise InputError("critical_speed", "method", o.method, "one of " + ", ".join(METHODS))

@@ -33,6 +33,8 @@ HUNT_S = 10.0                       #: time at the top speed to develop hunting 
 APPROACH_RATE_M_S2 = 1.0            #: deceleration to a from_above bifurcation point [m/s²]
 BIFURCATION_POINTS = 7              #: default number of speeds of a bifurcation diagram
 METHODS = ("ramp", "rampdown", "bifurcation")
+#: how the ramp method picks its next speed (validation.stability.methods.search_speed)
+SEARCH_RULES = ("itp", "bisection")
 WHEELS = ("new", "worn")
 #: every speed option [km/h]: > 0 and at most railval.limits.MAX_SPEED_KMH
 SPEED_BOUNDS_KMH = (0.0, MAX_SPEED_KMH)
@@ -152,6 +154,31 @@ class CriticalSpeedOptions(StabilitySettings):
         True, flag="--linear",
         help="the linear critical speeds beside the result (17-DOF model and the Hopf "
              "speed of the linearised exudyn model)")
+    seed_bracket: bool = option(
+        True, id_omit=(True,),
+        help="ramp (and the ramp-down's start search): start the limit-cycle search from "
+             "the bracket between the linear critical speeds (Hopf of the linearised "
+             "exudyn model, 17-DOF; needs --linear), widened toward the declared bracket "
+             "until its lower end decays and its upper end hunts, and the EN 14363 search "
+             "from the runs already made (false: both from the declared bracket's ends, "
+             "as before)")
+    search: str = option(
+        "itp", choices=SEARCH_RULES, id_omit=("itp",),
+        help="ramp: how the next speed is chosen inside the bracket — itp (interpolate, "
+             "truncate, project: where the runs' late amplitude or EN 14363 ratio "
+             "interpolates to its threshold, at most one run more than bisection) or "
+             "bisection (the middle); both stop at the same final width")
+    early_stop: bool = option(
+        True, id_omit=(True,),
+        help="end a run as soon as its leading wheelset has decayed (half peak-to-peak "
+             "below a tenth of the amplitude floor over 2 s and still shrinking, after at "
+             "least 8 s of record): its verdict is decided (false: every run to the end "
+             "of its record)")
+    chain_from_above: bool = option(
+        True, id_omit=(True,),
+        help="bifurcation: the from_above points in one run, each held in turn on the way "
+             "down, starting from the settled state of the point above (false: each "
+             "point its own run from the start speed)")
 
     def checked(self) -> "CriticalSpeedOptions":
         super().checked()

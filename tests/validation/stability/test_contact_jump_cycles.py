@@ -112,7 +112,7 @@ def test_rampdown_start_that_derails_moves_to_the_next_hunting_start(coop, monke
                         lambda *a, **k: _fake_search([500.0, 300.0, 250.0]))
     calls = []
 
-    def fake_rampdown(design, rate, v0, v1, settings, hunt_s):
+    def fake_rampdown(design, rate, v0, v1, settings, hunt_s, early_stop=False):
         calls.append((rate, round(v0 / KMH, 6)))
         if v0 > 400 * KMH and rate < 0.15:
             return RampdownRun(rate, v0, v1, "derailed", None, "run derailed at t = 99 s",
@@ -146,7 +146,7 @@ def test_rampdown_start_that_derails_moves_to_the_next_hunting_start(coop, monke
 
 def test_rampdown_with_no_start_left_reports_the_derailment(coop, monkeypatch):
     monkeypatch.setattr(M, "critical_speed_ramp", lambda *a, **k: _fake_search([500.0]))
-    monkeypatch.setattr(M, "rampdown_run", lambda d, rate, v0, v1, s, h: RampdownRun(
+    monkeypatch.setattr(M, "rampdown_run", lambda d, rate, v0, v1, s, h, early_stop=False: RampdownRun(
         rate, v0, v1, "derailed", None, "derailed", event_speed_m_s=470 * KMH))
     r = M.critical_speed_rampdown(coop, StabilitySettings(wheel="new"),
                                   speed_end_m_s=80 * KMH, speed_max_m_s=500 * KMH,

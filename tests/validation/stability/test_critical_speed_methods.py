@@ -45,10 +45,12 @@ def test_bifurcation_both_branches(design):
     js = res.to_json()
     json.dumps(js, allow_nan=False)
     assert {"branch", "speed_kmh", "verdict", "limit_cycle_amplitude_mm"} <= set(js["table"][0])
-    # the from_above run at 360 km/h held that speed for settle + record after slowing down
+    # the from_above point at 360 km/h held that speed for settle + record after slowing
+    # down from the hold at 480 km/h (the chained from_above branch): its share of the
+    # one run is that deceleration and its hold
     above = [r for r in res.runs if r.branch == "from_above" and r.speed_m_s < 400 * KMH][0]
     assert above.window_s[1] - above.window_s[0] == pytest.approx(8.0, abs=0.01)
-    assert above.simulated_s > (480 - 360) * KMH / 2.0 + 3.0 + 9.0 - 0.1
+    assert above.simulated_s == pytest.approx((480 - 360) * KMH / 2.0 + 9.0, abs=0.05)
 
 
 @pytest.mark.slow
