@@ -129,7 +129,7 @@ from validation.stability.runs import (RampdownRun, from_above_chain, from_above
 #: lower starts tried after a ramp-down a safeguard stopped (derailed, diverged)
 RAMPDOWN_RETRIES = 2
 
-from validation.stability.settings import APPROACH_RATE_M_S2, BIFURCATION_POINTS, COARSE_TOLERANCE_M_S, DEFAULT_BRACKET_KMH, HUNT_S, METHODS, RAMPDOWN_RATES_M_S2, SEARCH_RULES, CriticalSpeedOptions, StabilitySettings, TOLERANCE_M_S
+from validation.stability.settings import APPROACH_RATE_M_S2, BIFURCATION_POINTS, COARSE_TOLERANCE_M_S, DEFAULT_BRACKET_KMH, HUNT_S, METHODS, RAMPDOWN_RATES_M_S2, CriticalSpeedOptions, StabilitySettings, TOLERANCE_M_S
 
 
 def _bracket(settings, speed_min_m_s, speed_max_m_s, src):
@@ -167,10 +167,9 @@ def seed_from_speeds(speeds, lo: float, hi: float, tol: float) -> tuple | None:
 
 
 def search_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
-                 words: tuple = ("unstable", "stable"), seed: tuple | None = None,
-                 indicator=None, rule: str = "bisection") -> tuple:
-    """The lowest speed whose run is ``unstable`` inside [``lo``, ``hi``], to within
-    ``tol``.
+                 words: tuple = ("unstable", "stable"), seed: tuple | None = None) -> tuple:
+    """Bisection on speed for the lowest speed whose run is ``unstable`` inside
+    [``lo``, ``hi``], to within ``tol``.
 
     ``run_at(v)`` makes (or fakes, in tests) the run at speed ``v`` [m/s];
     ``unstable(run)`` judges it. Runs in ``known`` (from an earlier search on the same
@@ -183,23 +182,14 @@ def search_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
     to ``lo``; an upper end seen stable becomes the lower end and the upper end moves up
     likewise, at most to ``hi``. If ``lo`` itself is unstable (or ``hi`` stable) the
     critical speed lies outside: ``None``, as without a seed. So a seed changes where the
-    search starts, never what it accepts: a stable lower and an unstable upper end.
-
-    Then, while hi − lo > ``tol``, one run inside: ``rule="bisection"`` at the middle;
-    ``rule="itp"`` the ITP rule (Oliveira & Takahashi, ACM TOMS 47(1) 2020, κ1 = 0.2 /
-    initial width, κ2 = 2, n0 = 1): the regula-falsi point of ``indicator(run)`` (a number
-    < 0 for a stable and > 0 for an unstable run, None where it has none, e.g. a run a
-    safeguard stopped; where either end has none, or its sign contradicts the verdict, the
-    middle), truncated toward the middle and projected into the minmax interval around
-    it, so it never needs more than one run beyond bisection's ⌈log2(width/tol)⌉.
+    search starts, never what it accepts: a stable lower and an unstable upper end
+    within ``tol``. Then halve until hi − lo <= ``tol``.
 
     Returns ``(critical_speed_m_s | None, bracket, runs made, note)``: the critical speed
     is ``hi``, the lowest speed seen unstable (the true value lies in (lo, hi]); the
     bracket is ``(None, lo)`` / ``(hi, None)`` when it lies below / above. ``words``
-    name the two verdicts in the note. Assumes one change of verdict in [lo, hi] (as any
-    bracketing search)."""
-    if rule not in ("bisection", "itp"):
-        raise InputError("search_speed", "rule", rule, "'bisection' or 'itp'")
+    name the two verdicts in the note. Bisection assumes one change of verdict inside
+    the bracket (with or without a seed)."""
     bad_word, good_word = words
     seen = {float(r.speed_m_s): r for r in known}
     made = []
@@ -238,90 +228,41 @@ def search_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
     good = [r.speed_m_s for r in inside if r.speed_m_s < b and not unstable(r)]
     if good:
         a = max(good)
-    if rule == "bisection":
-        while b - a > tol:
-            mid = 0.5 * (a + b)
-            if unstable(get(mid)):
-                b = mid
-            else:
-                a = mid
-    else:
-        a, b = _itp(get, unstable, indicator, a, b, tol)
+    while b - a > tol:
+        mid = 0.5 * (a + b)
+        if unstable(get(mid)):
+            b = mid
+        else:
+            a = mid
     return b, (a, b), made, (f"lowest speed seen {bad_word} {b / KMH:.2f} km/h; "
                              f"highest {good_word} {a / KMH:.2f} km/h")
 
 
-def _itp(get, unstable, indicator, a, b, tol, kappa2: float = 2.0, n0: int = 1):
-    """The ITP iterations of :func:`search_speed` on [a, b] (a stable, b unstable known)
-    until b − a <= tol; returns the final (a, b)."""
-    eps = 0.5 * tol
-    width0 = b - a
-    if width0 <= tol:
-        return a, b
-    n_max = math.ceil(math.log2(width0 / (2.0 * eps)) - 1e-12) + n0
-    kappa1 = 0.2 / width0
-
-    def value(v, want_positive):
-        if indicator is None:
-            return None
-        g = indicator(get(v))
-        if g is None or not math.isfinite(g) or (g > 0) != want_positive or g == 0:
-            return None
-        return float(g)
-
-    fa, fb = value(a, False), value(b, True)
-    j = 0
-    while b - a > tol:
-        x_half = 0.5 * (a + b)
-        r = max(0.0, eps * 2.0 ** (n_max - j) - 0.5 * (b - a))
-        delta = kappa1 * (b - a) ** kappa2
-        x_f = x_half if fa is None or fb is None else (b * fa - a * fb) / (fa - fb)
-        sigma = 1.0 if x_half >= x_f else -1.0
-        x_t = x_f + sigma * delta if delta <= abs(x_half - x_f) else x_half
-        x = x_t if abs(x_t - x_half) <= r else x_half - sigma * r
-        x = min(max(x, a + 1e-9 * width0), b - 1e-9 * width0)
-        if unstable(get(x)):
-            b, fb = x, value(x, True)
-        else:
-            a, fa = x, value(x, False)
-        j += 1
-    return a, b
-
-
 def bisect_speed(run_at, unstable, lo: float, hi: float, tol: float, known=(),
                  words: tuple = ("unstable", "stable")) -> tuple:
-    """:func:`search_speed` by bisection from the whole bracket (the search before
-    issue 19's seeds and interpolation)."""
+    """:func:`search_speed` from the whole bracket (the search before issue 19's
+    seeds)."""
     return search_speed(run_at, unstable, lo, hi, tol, known, words)
 
 
-def limit_cycle_indicator(settings: StabilitySettings):
-    """The ITP indicator of the limit-cycle verdict: min(ln(A_late / floor),
-    ln((A_late/A_early) / sustain ratio)) — negative exactly when the classifier says
-    decaying — from the run's classifier numbers (None for a run a safeguard stopped or
-    a contact-jump cycle, whose verdict the numbers do not carry). Near the onset the
-    late amplitude of a decaying run is A0·exp(σ T), σ linear in speed, so its
-    logarithm is close to linear in speed there."""
-    floor, sustain = settings.amplitude_floor_m, settings.sustain_ratio
-
-    def g(run):
-        a, ratio = run.amplitude_late_m, run.late_to_early_ratio
-        if run.status != "ok" or run.verdict == "contact_jump_cycle" or a is None \
-                or ratio is None or not (a > 0) or not (ratio > 0) or not math.isfinite(ratio):
-            return None
-        return min(math.log(a / floor), math.log(ratio / sustain))
-    return g
-
-
-def en14363_indicator(run):
-    """The ITP indicator of the EN 14363 verdict: ln of the larger of the two r.m.s./limit
-    ratios (positive exactly when a limit is exceeded); None for a run a safeguard stopped
-    or without both ratios."""
+def en14363_ratio(run) -> float | None:
+    """The larger of a run's two EN 14363 r.m.s./limit ratios (> 1 exactly when a limit
+    is exceeded); None for a run a safeguard stopped or without them."""
     if run.status != "ok":
         return None
     ratios = [(getattr(run, k) or {}).get("ratio") for k in ("sum_y", "bogie_frame")]
-    ratios = [x for x in ratios if x is not None and x > 0 and math.isfinite(x)]
-    return math.log(max(ratios)) if ratios else None
+    ratios = [x for x in ratios if x is not None and math.isfinite(x)]
+    return max(ratios) if ratios else None
+
+
+def en14363_bracket(runs, lo: float, hi: float) -> tuple:
+    """Where the EN 14363 search starts, from the runs already made (the limit-cycle
+    search's, and the top ``hi``): between the highest speed within the limits below the
+    lowest exceeding one (or ``lo``) and that lowest exceeding speed (or ``hi``)."""
+    over = [r.speed_m_s for r in runs if r.en14363_exceeded and lo <= r.speed_m_s <= hi]
+    b = min(over) if over else hi
+    within = [r.speed_m_s for r in runs if not r.en14363_exceeded and lo <= r.speed_m_s < b]
+    return (max(within) if within else lo), b
 
 
 def _flips(runs, unstable) -> int:
@@ -335,7 +276,7 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
                         tolerance_m_s: float = TOLERANCE_M_S, progress: bool = False,
                         include_linear: bool = True, en14363: bool = True,
                         en14363_speed_max_m_s: float | None = None,
-                        run_at=None, seed_bracket: bool = True, search: str = "itp",
+                        run_at=None, seed_bracket: bool = True,
                         early_stop: bool = True, seed_speeds=None,
                         known_runs=()) -> CriticalSpeedResult:
     """Nonlinear critical speed by the ramp method (module docstring), and the EN 14363
@@ -358,13 +299,9 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
         Start the limit-cycle search from the bracket between the linear critical speeds
         (:func:`seed_from_speeds` of the Hopf speed of the linearised exudyn model and the
         17-DOF speed, when ``include_linear``; or ``seed_speeds``), widened as
-        :func:`search_speed` says; and the EN 14363 search from the runs made (its lower
-        end the highest speed seen within the limits below the lowest seen exceeding
-        them, its upper end that speed or ``en14363_speed_max_m_s``). False: both from
-        the whole bracket.
-    search : str
-        ``"itp"`` or ``"bisection"`` (:func:`search_speed`); the indicators are
-        :func:`limit_cycle_indicator` and :func:`en14363_indicator`.
+        :func:`search_speed` says; and the EN 14363 search from the bracket the runs
+        made leave (:func:`en14363_bracket`). False: both from the whole bracket, as
+        before.
     early_stop : bool
         Runs end once decayed (:func:`validation.stability.runs.decay_stop`).
     seed_speeds : sequence of float, optional
@@ -384,8 +321,6 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
     if en14363 and not en_hi > lo:
         raise InputError(src, "en14363_speed_max_m_s", en_hi,
                          f"a speed above speed_min ({lo:g} m/s)")
-    if search not in SEARCH_RULES:
-        raise InputError(src, "search", search, "one of " + ", ".join(SEARCH_RULES))
     if run_at is None:
         def make(d, v, st):
             return ramp_run(d, v, st, early_stop=early_stop)
@@ -418,8 +353,7 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
 
         crit, bracket, _, lc_note = search_speed(
             runner("limit_cycle"), lambda r: r.unstable, lo, hi, tol, known=list(runs),
-            words=("hunting", "stable"), seed=seed,
-            indicator=limit_cycle_indicator(settings), rule=search)
+            words=("hunting", "stable"), seed=seed)
         if seed is not None:
             lc_note += (f"; searched from {seed[0] / KMH:.1f}-{seed[1] / KMH:.1f} km/h "
                         "(the linear critical speeds; widened where an end had the wrong "
@@ -427,20 +361,12 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
         notes.insert(0, lc_note)
         en = None
         if en14363:
-            en_seed = None
-            if seed_bracket:
-                over = [r.speed_m_s for r in runs if r.en14363_exceeded
-                        and lo <= r.speed_m_s <= en_hi]
-                top = min(over) if over else en_hi
-                within = [r.speed_m_s for r in runs if not r.en14363_exceeded
-                          and lo <= r.speed_m_s < top]
-                en_seed = (max(within) if within else lo, top)
+            en_seed = en14363_bracket(runs, lo, en_hi) if seed_bracket else None
             span = en_hi - lo if en_seed is None else en_seed[1] - en_seed[0]
-            bar.total = bar.total + max(0, math.ceil(math.log2(max(span, tol) / tol)))
+            bar.total = bar.total + 1 + max(0, math.ceil(math.log2(max(span, tol) / tol)))
             v_en, en_bracket, _, en_note = search_speed(
                 runner("en14363"), lambda r: r.en14363_exceeded, lo, en_hi, tol,
-                known=list(runs), words=("exceeding", "within the limits"), seed=en_seed,
-                indicator=en14363_indicator, rule=search)
+                known=list(runs), words=("exceeding", "within the limits"), seed=en_seed)
             en = _en14363_criterion(v_en, en_bracket, runs, en_note)
     vlin, lin_note = with_linear(design, settings, include_linear)
     lc_runs = [r for r in runs if r.search == "limit_cycle"]
@@ -469,7 +395,7 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
         settings=dict(settings.as_dict(), tolerance_m_s=tol,
                       en14363_speed_max_m_s=en_hi if en14363 else None,
                       seed_bracket_m_s=None if seed is None else list(seed),
-                      search=search, early_stop=early_stop),
+                      early_stop=early_stop),
         critical_speed_m_s=crit, note="; ".join(notes), runs=runs, bracket_m_s=bracket,
         linear_critical_speed_m_s=vlin, linear_note=lin_note, criteria=criteria,
         extra=extra,
@@ -502,7 +428,6 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
                             speed_max_m_s: float | None = None,
                             progress: bool = False,
                             include_linear: bool = True, seed_bracket: bool = True,
-                            search: str = "itp",
                             early_stop: bool = True) -> CriticalSpeedResult:
     """Critical speed by speed ramp-down from hunting at each of ``rates_m_s2`` (module
     docstring). ``critical_speed_m_s`` is the vanishing speed at the slowest rate;
@@ -525,7 +450,7 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
     The rates' ramp-downs are independent: they run in parallel where the campaign
     allows the case more than one core (:func:`validation.stability.parallel.run_tasks`);
     ``early_stop`` ends each once its hunting has vanished for good
-    (:func:`validation.stability.runs.rampdown_run`); ``seed_bracket`` and ``search`` as
+    (:func:`validation.stability.runs.rampdown_run`); ``seed_bracket`` as
     :func:`critical_speed_ramp` for the start search."""
     src = "critical_speed_rampdown"
     settings = (settings or StabilitySettings()).checked()
@@ -548,7 +473,7 @@ def critical_speed_rampdown(design, settings: StabilitySettings | None = None,
             design, settings, v1, hi,
             COARSE_TOLERANCE_M_S if known else max(hi - v1, COARSE_TOLERANCE_M_S),
             progress=progress, include_linear=False, en14363=False,
-            seed_bracket=seed_bracket and bool(known), seed_speeds=seeds, search=search,
+            seed_bracket=seed_bracket and bool(known), seed_speeds=seeds,
             early_stop=early_stop, known_runs=known)
 
     def hunting(res):
@@ -802,7 +727,8 @@ def bifurcation_diagram(design, speeds_m_s=None, settings: StabilitySettings | N
     tasks, keys = [], []            # (function, args, kwargs) per task; what it returns
     if "from_above" in branches and chain_from_above:
         tasks.append(((from_above_chain, (design, speeds, v_top, settings, hunt_s,
-                                          approach_rate_m_s2), {"keep_signal": True}),))
+                                          approach_rate_m_s2),
+                       {"keep_signal": True, "early_stop": early_stop}),))
         keys.append(("from_above", None))
     for branch in branches:
         for v in speeds:
@@ -905,15 +831,14 @@ def critical_speed(design, options: CriticalSpeedOptions | None = None,
         return critical_speed_ramp(design, st, lo, hi, o.tolerance_m_s, progress=progress,
                                    include_linear=o.include_linear,
                                    en14363_speed_max_m_s=o.en14363_speed_max_m_s,
-                                   seed_bracket=o.seed_bracket, search=o.search,
-                                   early_stop=o.early_stop)
+                                   seed_bracket=o.seed_bracket, early_stop=o.early_stop)
     if o.method == "rampdown":
         end = lo if o.rampdown_end_m_s is None else o.rampdown_end_m_s
         top = hi if o.rampdown_search_max_m_s is None else o.rampdown_search_max_m_s
         return critical_speed_rampdown(design, st, o.speed_start_m_s, end, o.rates_m_s2,
                                        speed_max_m_s=top, progress=progress,
                                        include_linear=o.include_linear,
-                                       seed_bracket=o.seed_bracket, search=o.search,
+                                       seed_bracket=o.seed_bracket,
                                        early_stop=o.early_stop)
     if o.method == "bifurcation":
         speeds = (default_bifurcation_speeds(st, lo, hi) if not o.speeds_m_s

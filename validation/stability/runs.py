@@ -243,7 +243,7 @@ def evaluate_run(result, design, t_start_s: float, settings: StabilitySettings,
                   f"table's contact-point jump at {near * 1e3:.2f} mm (below "
                   f"{JUMP_CYCLE_MAX_M * 1e3:g} mm: validation.stability.limit_cycle."
                   f"is_contact_jump_cycle); " + cls.reason)
-    if stopped is not None and t_end_s is None:
+    if stopped is not None and (t_end_s is None or stopped < t_end_s):
         reason += (f"; stopped early at t = {stopped:.2f} s: "
                    + result.meta["stopped_early"]["reason"])
     else:
@@ -466,7 +466,7 @@ class StepDownProfile(SpeedProfile):
 def from_above_chain(design, speeds_m_s, speed_start_m_s: float,
                      settings: StabilitySettings | None = None, hunt_s: float = HUNT_S,
                      approach_rate_m_s2: float = APPROACH_RATE_M_S2,
-                     keep_signal: bool = False) -> list:
+                     keep_signal: bool = False, early_stop: bool = False) -> list:
     """The ``from_above`` points in ONE run, chained down: hunting is started at
     ``speed_start_m_s`` (large ramp, held ``hunt_s`` after it), then the speed falls at
     ``approach_rate_m_s2`` to the highest point, is held for settle_s + record_s, falls to
@@ -477,7 +477,9 @@ def from_above_chain(design, speeds_m_s, speed_start_m_s: float,
     safeguard stops (derailed, diverged) gives every point not finished by then its
     status, with the speed it had then (``event_speed_m_s``): the points below were not
     reached. Returns the runs in the order of ``speeds_m_s`` sorted descending; each
-    carries the share of the simulated time that reached it from the point above."""
+    carries the share of the simulated time that reached it from the point above.
+    ``early_stop``: the run ends once the wheelset has decayed in the last (lowest)
+    point's window (:func:`decay_stop`; the other holds are never cut)."""
     from mbs.simulate import simulate
 
     settings = (settings or StabilitySettings()).checked()
@@ -497,7 +499,9 @@ def from_above_chain(design, speeds_m_s, speed_start_m_s: float,
                               steps=tuple((v, held) for v in speeds))
     reach = profile.reach_times()
     ends = [t + held for t in reach]
-    result = simulate(design, track, _spec(settings, profile, ends[-1]))
+    result = simulate(design, track, _spec(settings, profile, ends[-1]),
+                      stop=(decay_stop(reach[-1] + settings.settle_s, settings)
+                            if early_stop else None))
     runs = []
     t_prev, total = 0.0, max(result.simulated_s, 1e-9)
     for v, t_r, t_e in zip(speeds, reach, ends):

@@ -33,8 +33,6 @@ HUNT_S = 10.0                       #: time at the top speed to develop hunting 
 APPROACH_RATE_M_S2 = 1.0            #: deceleration to a from_above bifurcation point [m/s²]
 BIFURCATION_POINTS = 7              #: default number of speeds of a bifurcation diagram
 METHODS = ("ramp", "rampdown", "bifurcation")
-#: how the ramp method picks its next speed (validation.stability.methods.search_speed)
-SEARCH_RULES = ("itp", "bisection")
 WHEELS = ("new", "worn")
 #: every speed option [km/h]: > 0 and at most railval.limits.MAX_SPEED_KMH
 SPEED_BOUNDS_KMH = (0.0, MAX_SPEED_KMH)
@@ -160,14 +158,8 @@ class CriticalSpeedOptions(StabilitySettings):
              "the bracket between the linear critical speeds (Hopf of the linearised "
              "exudyn model, 17-DOF; needs --linear), widened toward the declared bracket "
              "until its lower end decays and its upper end hunts, and the EN 14363 search "
-             "from the runs already made (false: both from the declared bracket's ends, "
-             "as before)")
-    search: str = option(
-        "itp", choices=SEARCH_RULES, id_omit=("itp",),
-        help="ramp: how the next speed is chosen inside the bracket — itp (interpolate, "
-             "truncate, project: where the runs' late amplitude or EN 14363 ratio "
-             "interpolates to its threshold, at most one run more than bisection) or "
-             "bisection (the middle); both stop at the same final width")
+             "from the bracket the runs already made leave (false: both from the declared "
+             "bracket's ends, as before)")
     early_stop: bool = option(
         True, id_omit=(True,),
         help="end a run as soon as its leading wheelset has decayed (half peak-to-peak "

@@ -31,9 +31,9 @@ LO, HI, TOL = 300 * KMH, 550 * KMH, 70 * KMH
 @pytest.fixture(scope="module")
 def bisection(design):
     # the bisection from the whole bracket, every run to its end (the search before the
-    # seeds, the interpolation and the early stop of issue 19; those: test_search_rules.py)
+    # seeds and the early stop of issue 19; those: test_search_seeds.py, test_early_stop.py)
     return critical_speed_ramp(design, StabilitySettings(**SHORT), LO, HI, TOL,
-                               include_linear=False, search="bisection", early_stop=False)
+                               include_linear=False, early_stop=False)
 
 
 @pytest.mark.slow
