@@ -36,7 +36,7 @@ def summarize(store) -> dict:
     elapsed time of its sessions [s] (the sum over sessions of a resumed run)."""
     groups = {}
     for name, info in store.manifest["analyses"].items():
-        groups[name] = {"available": info["available"], "cases": info["cases"],
+        groups[name] = {"available": info.get("available", True), "cases": info["cases"],
                         "ran": 0, "case_wall_s": 0.0, "longest_case_s": 0.0,
                         "span_s": None, "statuses": {}, "_s": None, "_e": None}
     for rec in store.records():

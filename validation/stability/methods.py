@@ -12,8 +12,9 @@ JSON ``critical_speeds``; :class:`CriterionSpeed`):
   ΣY of the leading wheelset against ½(10 + P0/3) kN, or of the leading bogie frame's
   lateral acceleration against ½(12 − m⁺/5) m/s²; :mod:`validation.stability.en14363`), with the
   criterion that fired. A run a safeguard stopped (derailed, diverged) counts as exceeded.
-  Ramp method: a second bisection with the same runs as the first (``search``), its
-  bracket narrowed by them, up to ``en14363_speed_max_m_s`` (default: the bracket top);
+  Ramp method: a second bisection with the same runs as the first (``search``), started
+  from the bracket they leave (``seed_bracket``; else from the whole bracket narrowed by
+  them), up to ``en14363_speed_max_m_s`` (default: the bracket top);
   bifurcation: the lowest grid speed that exceeds; ramp-down: the lowest speed of a
   100 m window of the slowest deceleration whose r.m.s. exceeds the limit;
 * ``hopf_linearised`` — the Hopf speed of the exudyn model linearised about centred running
@@ -89,28 +90,46 @@ Excitation and criterion (stated once, used by every method)
   settle on a small cycle after minutes — the verdict belongs to the stated record length.
 * Runs that end ``derailed`` or ``diverged`` carry no numbers; the bisection counts them
   as not stable (the motion grew until a safeguard stopped it) and says so in the note.
-* Bisection: the lower bracket end must decay and the upper must hunt (else the result
-  says the critical speed lies outside the bracket and gives ``None``); then halve
-  [lo, hi] until hi − lo ≤ tolerance. ``critical_speed_m_s`` is ``hi``, the lowest speed
-  seen to hunt (so the true value lies in (lo, hi]). Bisection assumes one change of
-  verdict inside the bracket; the note flags more than one among the speeds run, and the
-  bifurcation diagram is the check.
+* Bisection (:func:`search_speed`): the lower bracket end must decay and the upper must
+  hunt (else the result says the critical speed lies outside the bracket and gives
+  ``None``); then halve [lo, hi] until hi − lo ≤ tolerance. ``critical_speed_m_s`` is
+  ``hi``, the lowest speed seen to hunt (so the true value lies in (lo, hi]). With
+  ``seed_bracket`` (default) the search starts from the bracket between the linear
+  critical speeds (Hopf of the linearised exudyn model and 17-DOF; :func:`seed_from_speeds`)
+  and widens it toward the declared bracket where an end has the wrong verdict, so it
+  accepts the same (a decaying lower and a hunting upper end within the tolerance) from
+  fewer runs. Bisection assumes one change of verdict inside the bracket; the note flags
+  more than one among the speeds run, and the bifurcation diagram is the check.
+* Early stop (``early_stop``, default): a run whose leading wheelset has decayed to a
+  tenth of the amplitude floor, still shrinking, after 8 s of record, ends there
+  (:func:`validation.stability.runs.decay_stop`); its verdict is the full record's
+  (measured: tests/validation/stability/test_early_stop.py).
 * Default brackets (:data:`DEFAULT_BRACKET_KMH`): worn 300–550 km/h (the paper: 400–510
   km/h for the three designs; linear 430–499 km/h), new 200–500 km/h. Above 550 km/h the
   worn-wheel car of this model leaves the contact table in flange hunting within seconds.
 
 Ramp-down: hunting is started with the 10 mm ramp at a start speed and held 10 s, then the
 speed falls to the bottom of the bracket at 0.2 and at 0.1 m/s² (0.72 and 0.36 km/h per
-second). The start speed is given, or found: the highest speed of a coarse ramp bisection
-(10 km/h) whose run held a limit cycle and finished ok. The result is the vanishing speed
-at the slower rate; the spread over the rates is reported as the rate sensitivity (it
-should be small against the tolerance wanted; if not, slower rates are needed — H. True's
-point).
+second). The start speed is given, or found: the highest speed of a coarse ramp search
+(10 km/h) whose run held a limit cycle and finished ok — made only as far as that answer
+needs (its two ends; the search inside only when the top does not hold one, or a
+ramp-down from it is stopped and the next lower start is wanted). The result is the
+vanishing speed at the slower rate; the spread over the rates is reported as the rate
+sensitivity (it should be small against the tolerance wanted; if not, slower rates are
+needed — H. True's point). With ``early_stop`` a ramp-down ends once the wheelset has
+decayed to a tenth of the floor after the hunting vanished. The rates run in parallel
+where the campaign gives the case more than one core
+(:mod:`validation.stability.parallel`).
 
 Bifurcation diagram: ``from_above`` starts at the highest speed (or a given start speed),
 hunts for 10 s after the ramp, then decelerates at 1 m/s² to the point's speed and holds it
-for settle + record. A from_above run a safeguard stops before it reaches its point bounds
-the critical speed at the speed it had then (``event_speed_m_s``), not at its point.
+for settle + record. With ``chain_from_above`` (default) the points are one run: held in
+turn on the way down, each reached from the settled hold of the point above
+(:func:`validation.stability.runs.from_above_chain`), the hunting solution followed down
+point by point. A from_above run a safeguard stops before it reaches its point bounds
+the critical speed at the speed it had then (``event_speed_m_s``), not at its point (in
+a chain: every point not finished by then). The from_below runs and the chain run in
+parallel where the campaign gives the case more than one core.
 """
 
 from __future__ import annotations

@@ -19,8 +19,12 @@ Metrics: ``critical_speed_kmh`` (the limit-cycle onset; left out, with the reaso
 ``hopf_critical_speed_kmh`` with ``hopf_frequency_hz`` and ``hopf_energy_share_carbody``
 / ``_bogie`` / ``_wheelset`` (the linearised exudyn model, all frequencies),
 ``linear_critical_speed_kmh`` (the 17-DOF model of the same design and wheel),
-``en14363_sum_y_ratio`` and ``en14363_bogie_frame_ratio`` (largest sliding r.m.s.
-over its limit among the runs that finished), and for the ramp-down
+``en14363_sum_y_ratio`` and ``en14363_bogie_frame_ratio`` (sliding r.m.s. over its
+limit: for the ramp-down and the bifurcation diagram the largest among their runs, which
+are fixed by the options; for the ramp method that of the run that decides the
+limit-cycle result — the run at the critical speed, or the bracket end that puts it
+outside — because the set of speeds a search runs depends on how it searches, and the
+largest ratio among them with it; :func:`ramp_ratio_run`), and for the ramp-down
 ``rate_sensitivity_kmh``. ``info["criteria"]``: every criterion with its definition,
 what fired and why a speed is missing. Arrays: per run ``speed_kmh``, ``amplitude_mm``
 (None for runs a safeguard stopped), ``unstable`` (1/0); for the bifurcation also per
@@ -79,12 +83,17 @@ def run(case: dict) -> dict:
             metrics[f"hopf_energy_share_{body}"] = share
     if js.get("rate_sensitivity_kmh") is not None:
         metrics["rate_sensitivity_kmh"] = js["rate_sensitivity_kmh"]
+    decisive = ramp_ratio_run(res) if method == "ramp" else None
     for key, name in (("sum_y", "en14363_sum_y_ratio"),
                       ("bogie_frame", "en14363_bogie_frame_ratio")):
         ratios = [getattr(r, key)["ratio"] for r in res.runs
                   if getattr(r, key) and "ratio" in getattr(r, key)]
-        if ratios:
+        if decisive is not None:
+            metrics[name] = getattr(decisive, key)["ratio"]
+        elif ratios and method != "ramp":
             metrics[name] = max(ratios)
+    if decisive is not None:
+        info["en14363_ratios_run_kmh"] = decisive.speed_m_s / KMH
     arrays = {}
     if method == "rampdown":
         for r in res.runs:
@@ -104,6 +113,24 @@ def run(case: dict) -> dict:
                 for r in sel]
     return {"metrics": metrics, "arrays": arrays, "info": info,
             "provenance": dict(res.provenance, method=method)}
+
+
+def ramp_ratio_run(res):
+    """The run of a ramp-method result whose EN 14363 ratios are its metrics: the run at
+    the limit-cycle critical speed (or, when the critical speed lies outside the bracket,
+    at the end that says so), else the finished run with ratios nearest in speed to it;
+    None if no run has ratios."""
+    lc = res.criteria.get("limit_cycle")
+    if lc is None:
+        return None
+    target = lc.speed_m_s
+    if target is None and lc.bracket_m_s is not None:
+        target = lc.bracket_m_s[1] if lc.bracket_m_s[0] is None else lc.bracket_m_s[0]
+    have = [r for r in res.runs if r.status == "ok" and (r.sum_y or {}).get("ratio")
+            is not None and (r.bogie_frame or {}).get("ratio") is not None]
+    if target is None or not have:
+        return None
+    return min(have, key=lambda r: (abs(r.speed_m_s - target), r.speed_m_s))
 
 
 def law_label(case: dict, result: dict) -> str:
@@ -248,8 +275,8 @@ def report(records: list, ctx):
                      "Hopf exudyn [km/h]": m.get("hopf_critical_speed_kmh"),
                      "linear [km/h]": m.get("linear_critical_speed_kmh"),
                      "paper (VI-Rail) [km/h]": format_paper_value(paper) if paper else "",
-                     "max ΣY r.m.s./limit": m.get("en14363_sum_y_ratio"),
-                     "max bogie acc. r.m.s./limit": m.get("en14363_bogie_frame_ratio")})
+                     "ΣY r.m.s./limit": m.get("en14363_sum_y_ratio"),
+                     "bogie acc. r.m.s./limit": m.get("en14363_bogie_frame_ratio")})
         curves = panels.setdefault(f"{case['design']}", [])
         if method == "rampdown":
             for k in sorted(a for a in arr if a.startswith("envelope_mm.")):
