@@ -158,19 +158,19 @@ class CriticalSpeedOptions(StabilitySettings):
              "the bracket between the linear critical speeds (Hopf of the linearised "
              "exudyn model, 17-DOF; needs --linear), widened toward the declared bracket "
              "until its lower end decays and its upper end hunts, and the EN 14363 search "
-             "from the bracket the runs already made leave (false: both from the declared "
-             "bracket's ends, as before)")
+             "from the bracket the runs already made leave (off: both from the declared "
+             "bracket's ends, the search before issue 19)")
     early_stop: bool = option(
         True, id_omit=(True,),
         help="end a run as soon as its leading wheelset has decayed (half peak-to-peak "
              "below a tenth of the amplitude floor over 2 s and still shrinking, after at "
-             "least 8 s of record): its verdict is decided (false: every run to the end "
-             "of its record)")
+             "least 8 s of record): its verdict is decided (off: every run to the end of "
+             "its record)")
     chain_from_above: bool = option(
         True, id_omit=(True,),
         help="bifurcation: the from_above points in one run, each held in turn on the way "
-             "down, starting from the settled state of the point above (false: each "
-             "point its own run from the start speed)")
+             "down, starting from the settled state of the point above (off: each point "
+             "its own run from the start speed)")
 
     def checked(self) -> "CriticalSpeedOptions":
         super().checked()
