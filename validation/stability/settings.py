@@ -153,6 +153,25 @@ class CriticalSpeedOptions(StabilitySettings):
         True, flag="--linear",
         help="the linear critical speeds beside the result (17-DOF model and the Hopf "
              "speed of the linearised exudyn model)")
+    seed_bracket: bool = option(
+        True, id_omit=(True,),
+        help="ramp (and the ramp-down's start search): start the limit-cycle search from "
+             "the bracket between the linear critical speeds (Hopf of the linearised "
+             "exudyn model, 17-DOF; needs --linear), widened toward the declared bracket "
+             "until its lower end decays and its upper end hunts, and the EN 14363 search "
+             "from the bracket the runs already made leave (off: both from the declared "
+             "bracket's ends, the search before issue 19)")
+    early_stop: bool = option(
+        True, id_omit=(True,),
+        help="end a run as soon as its leading wheelset has decayed (half peak-to-peak "
+             "below a tenth of the amplitude floor over 2 s and still shrinking, after at "
+             "least 8 s of record): its verdict is decided (off: every run to the end of "
+             "its record)")
+    chain_from_above: bool = option(
+        True, id_omit=(True,),
+        help="bifurcation: the from_above points in one run, each held in turn on the way "
+             "down, starting from the settled state of the point above (off: each point "
+             "its own run from the start speed)")
 
     def checked(self) -> "CriticalSpeedOptions":
         super().checked()
