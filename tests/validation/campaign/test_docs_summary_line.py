@@ -1,5 +1,5 @@
 """The campaign guide's sample summary line agrees with a real run: its counts of passed
-and failed checks are those of the quick campaign's generated results page, and it has
+and failed checks and its case count are those of the quick campaign's generated results page, and it has
 the form summary_line writes."""
 
 import re
@@ -27,3 +27,5 @@ def test_campaign_guide_summary_line_matches_the_results_page():
     assert int(failed) == sum(s == "fail" for s in status.values())
     assert int(code) == (1 if int(failed) else 0)
     assert why == f"{failed} acceptance checks failed"
+    cases = re.search(r"^\| cases +\| ok: (\d+) +\|$", page, re.M)
+    assert cases and int(n) == int(ok) == int(cases.group(1)), (n, ok, cases)
