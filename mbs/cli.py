@@ -206,7 +206,9 @@ def _print_summary(s: dict):
     if "max_wheelset_lateral_mm" in s:
         print(f"max wheelset lateral displacement: {s['max_wheelset_lateral_mm']:.2f} mm")
     if "max_Y_over_Q" in s:
-        print(f"max Y/Q: {s['max_Y_over_Q']:.3f}")
+        print(f"max Y/Q: {s['max_Y_over_Q']:.3f} (instantaneous peak of any wheel, "
+              "unfiltered: not the EN 14363 assessment, whose 2 m sliding mean against "
+              "Nadal's limit railval curving reports)")
     for k, v in s.items():
         if k.startswith("rms_"):
             print(f"r.m.s. {k[4:].replace('_ay_m_s2', '')} lateral acceleration: "
