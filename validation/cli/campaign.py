@@ -20,7 +20,7 @@ def register(subparsers) -> None:
                    help="campaign TOML file or built-in name (default, quick); "
                         "default: default")
     p.add_argument("--quick", action="store_true",
-                   help="the quick campaign (short tracks, few speeds; about 6 min on 2 idle "
+                   help="the quick campaign (short tracks, few speeds; about 1.5 min on 2 idle "
                         "cores)")
     p.add_argument("--out", type=argtypes.output_dir, metavar="DIR",
                    help="new run folder (default runs/<run-id>)")
