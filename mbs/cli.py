@@ -203,6 +203,11 @@ def _print_summary(s: dict):
         return
     print(f"simulated {s['simulated_s']:.1f} s in {s['wall_time_s']:.1f} s wall "
           f"(real-time factor {s['real_time_factor']:.1f})")
+    if "window_note" in s:
+        print(f"statistics: none ({s['window_note']})")
+    elif "window_m" in s:
+        print(f"statistics over the stationary track, leading wheelset at "
+              f"{s['window_m'][0]:.0f}-{s['window_m'][1]:.0f} m (fades and run-in excluded)")
     if "max_wheelset_lateral_mm" in s:
         print(f"max wheelset lateral displacement: {s['max_wheelset_lateral_mm']:.2f} mm")
     if "max_Y_over_Q" in s:

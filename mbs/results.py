@@ -46,6 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from railval.errors import InputError
 from railval.units import GRAVITY     # the gravity the model applies
 
 
@@ -121,25 +122,84 @@ class RunResult:
     def wall_per_sim_s(self) -> float:
         return self.wall_time_s / self.simulated_s if self.simulated_s > 0 else float("nan")
 
+    def stationary_window(self) -> tuple:
+        """``(i0, i1)``: the samples during which every wheelset of the vehicle is on the
+        stationary part of the track (between a synthesised track's fades:
+        :func:`irregularities.stationary_range`, recorded by :func:`mbs.simulate.simulate`
+        as ``meta["stationary_m"]`` with the wheelsets' frame positions
+        ``meta["wheelset_x_m"]``; :func:`vehicle_window`). The whole history when the run
+        does not record them (a model run outside :func:`mbs.simulate.simulate`)."""
+        xr, xs = self.meta.get("stationary_m"), self.meta.get("wheelset_x_m")
+        if not xr or not xs or "distance_m" not in self.history:
+            return (0, len(self.history))
+        return vehicle_window(self.history["distance_m"].to_numpy(), list(xs.values()), xr)
+
     def summary(self) -> dict:
-        h = self.history
+        """Status, simulated and wall time, and the run's largest wheelset shift relative
+        to the track [mm], largest instantaneous Y/Q and r.m.s. floor accelerations
+        [m/s²] over :meth:`stationary_window` (the fades of a synthesised track and the
+        run-in excluded, as the analyses take them; ``window_m``: the track positions of
+        the leading wheelset over it, ``window_samples``: its samples). A window with no
+        samples (a run shorter than the stationary track's vehicle length) gives no
+        statistics, and says so in ``window_note``."""
         out = {"status": self.status, "simulated_s": self.simulated_s,
                "wall_time_s": self.wall_time_s,
                "real_time_factor": (self.simulated_s / self.wall_time_s
                                     if self.wall_time_s > 0 else float("nan"))}
+        i0, i1 = self.stationary_window()
+        h = self.history.iloc[i0:i1]
+        out["window_samples"] = [int(i0), int(i1)]
+        if "distance_m" in h and len(h):
+            lead = max((self.meta.get("wheelset_x_m") or {"": 0.0}).values())
+            out["window_m"] = [float(h["distance_m"].iloc[0] + lead),
+                               float(h["distance_m"].iloc[-1] + lead)]
+        if i1 <= i0:
+            out["window_note"] = ("no sample with the whole vehicle on the stationary "
+                                  "track: a longer run (or track) is needed")
         ycols = [c for c in h.columns if c.endswith("_yrel_m")]
-        if ycols:
+        if ycols and len(h):
             out["max_wheelset_lateral_mm"] = float(np.abs(h[ycols].to_numpy()).max() * 1e3)
         yq = [c for c in h.columns if c.endswith(("_YQL", "_YQR"))]
-        if yq:
+        if yq and len(h):
             out["max_Y_over_Q"] = float(np.nanmax(h[yq].to_numpy()))
         for c in h.columns:
-            if c.endswith("_ay_m_s2") and "_p" in c:
+            if c.endswith("_ay_m_s2") and "_p" in c and len(h):
                 out[f"rms_{c}"] = float(np.sqrt(np.mean(h[c].to_numpy() ** 2)))
         if self.status != "ok":
             out.update(event_time_s=self.event_time_s, event_body=self.event_body,
                        reason=self.reason)
         return out
+
+
+def sample_window(distance_m, x_frame_m: float, x_range) -> tuple:
+    """``(i0, i1)``: the samples ``i0 ≤ i < i1`` of a history at which a body at frame
+    position ``x_frame_m`` [m] is inside ``x_range`` = (lo, hi) [m] of track position,
+    ``lo ≤ distance_m + x_frame_m ≤ hi`` (``distance_m`` the frame origin's track
+    position); ``(0, 0)`` if it never is. ``distance_m`` must be non-decreasing (a vehicle
+    running forward), so the window is one block."""
+    d = np.asarray(distance_m, dtype=float)
+    lo, hi = (float(v) for v in x_range)
+    if d.size > 1 and np.any(np.diff(d) < 0):
+        raise InputError("sample window", "distance_m", "decreasing",
+                         "a non-decreasing track position of the frame (a forward run)")
+    inside = np.flatnonzero((d + x_frame_m >= lo) & (d + x_frame_m <= hi))
+    if inside.size == 0:
+        return (0, 0)
+    return (int(inside[0]), int(inside[-1]) + 1)
+
+
+def vehicle_window(distance_m, x_frames_m, x_range) -> tuple:
+    """``(i0, i1)``: the samples during which all bodies at frame positions
+    ``x_frames_m`` [m] (a car's or a train's wheelsets) are inside ``x_range`` [m] of
+    track position at once — the rear one past its start, the front one not yet past its
+    end (:func:`sample_window` of each); ``(0, 0)`` if never."""
+    xs = [float(x) for x in x_frames_m]
+    rear = sample_window(distance_m, min(xs), x_range)
+    front = sample_window(distance_m, max(xs), x_range)
+    i0, i1 = max(rear[0], front[0]), min(rear[1], front[1])
+    if rear[1] == 0 or front[1] == 0 or i1 <= i0:
+        return (0, 0)
+    return (i0, i1)
 
 
 def _col(name: str) -> str:

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from mbs.model import Safeguards, SolverSettings, VehicleModel
 from mbs.speed import SpeedProfile
 from mbs.contact_tables import contact_tables
+from irregularities import stationary_range
 from mbs.vehicle import car_layout, train_layout
 from railval.errors import InputError
 
@@ -164,6 +165,9 @@ def simulate(design, track, spec: RunSpec, stop=None):
         leading_wheelset=model.layout.meta["leading_wheelset"],
         car_x_m=dict(model.layout.meta["car_x"]),
         car_orientation=dict(model.layout.meta["car_orientation"]),
+        wheelset_x_m={b.name.replace(".", "_"): float(b.position[0])
+                      for b in model.layout.bodies if b.kind == "wheelset"},
+        stationary_m=[float(v) for v in stationary_range(track)],
         start_m=model.start_m, initial_offsets_m=dict(spec.initial_offsets),
         contact_table=_table_record(model.tables)))
     return result

@@ -6,7 +6,7 @@ A synthesised track fades in over its first metres and out over its last
 its spectrum (:func:`irregularities.stationary_range`: [x0 + fade_in, x1 − fade_out]).
 A body at frame position X is at track position ``distance_m(t) + X`` (``distance_m`` the
 frame origin's, :mod:`mbs.results`), so each body has its own sample window
-(:func:`sample_window`): a floor point's for the comfort indices
+(:func:`mbs.results.sample_window`): a floor point's for the comfort indices
 (:func:`validation.comfort.runs.point_windows`), a wheelset's for its shift and its
 contact forces. Every statistic of this module is taken over such windows only:
 
@@ -30,23 +30,7 @@ import math
 
 import numpy as np
 
-from railval.errors import InputError
-
-
-def sample_window(distance_m, x_frame_m: float, x_range) -> tuple:
-    """``(i0, i1)``: the samples ``i0 ≤ i < i1`` of a history at which a body at frame
-    position ``x_frame_m`` [m] is inside ``x_range`` = (lo, hi) [m] of track position,
-    ``lo ≤ distance_m + x_frame_m ≤ hi``; ``(0, 0)`` if it never is. ``distance_m`` must
-    be non-decreasing (a vehicle running forward), so the window is one block."""
-    d = np.asarray(distance_m, dtype=float)
-    lo, hi = (float(v) for v in x_range)
-    if d.size > 1 and np.any(np.diff(d) < 0):
-        raise InputError("sample window", "distance_m", "decreasing",
-                         "a non-decreasing track position of the frame (a forward run)")
-    inside = np.flatnonzero((d + x_frame_m >= lo) & (d + x_frame_m <= hi))
-    if inside.size == 0:
-        return (0, 0)
-    return (int(inside[0]), int(inside[-1]) + 1)
+from mbs.results import sample_window, vehicle_window
 
 
 def wheelset_positions(design, spec) -> dict:
@@ -104,12 +88,9 @@ def car_statistics(history, positions: dict, x_range, static_load_N: dict) -> di
     out = {}
     for car, members in cars.items():
         xs = [positions[w] for w in members]
-        lo_rear = sample_window(d, min(xs), x_range)
-        lo_front = sample_window(d, max(xs), x_range)
-        i0, i1 = max(lo_rear[0], lo_front[0]), min(lo_rear[1], lo_front[1])
-        if lo_rear[1] == 0 or lo_front[1] == 0 or i1 <= i0:
+        i0, i1 = vehicle_window(d, xs, x_range)
+        if i1 <= i0:
             frac = math.nan
-            i0 = i1 = 0
         else:
             fl = np.column_stack([history[f"{w}_flange{s}_N"].to_numpy()[i0:i1]
                                   for w in members for s in "LR"])
