@@ -10,7 +10,7 @@ Each limit has a reason an engineer can check (``docs/guide/errors.md``, "Limits
   memory, and a slip such as ``--workers 1000000`` would fork until the machine runs out
   of memory.
 * **campaign cases**: at most :data:`MAX_CASES` per campaign (the default campaign has
-  173). The run folder holds one record per case and the quickest case (the 17-DOF
+  209). The run folder holds one record per case and the quickest case (the 17-DOF
   linear analysis) takes about half a second: 10 000 cases are over an hour on 2 cores
   even for it, days for the nonlinear analyses.
 * **track length**, tied to the memory a run needs: a synthesised or resampled track
@@ -86,7 +86,7 @@ def check_case_count(n: int, source, field: str = "analyses") -> int:
     if n > MAX_CASES:
         raise InputError(source, field, f"{n} cases",
                          f"at most {MAX_CASES} cases in one campaign (the default campaign "
-                         "has 173): split the campaign or shorten its axes")
+                         "has 209): split the campaign or shorten its axes")
     return n
 
 
