@@ -397,6 +397,11 @@ def critical_speed_ramp(design, settings: StabilitySettings | None = None,
                                                       notes[0])}
     if en is not None:
         criteria["en14363"] = en
+    elif not en14363:
+        criteria["en14363"] = CriterionSpeed(
+            "en14363", None, en14363_definition(runs),
+            note="not searched (en14363_search off); the EN 14363 ratios of the runs made "
+                 "are in the runs table")
     criteria.update(linear)
     extra = {}
     jc = sorted((r for r in runs if r.verdict == "contact_jump_cycle"),
@@ -849,6 +854,7 @@ def critical_speed(design, options: CriticalSpeedOptions | None = None,
     if o.method == "ramp":
         return critical_speed_ramp(design, st, lo, hi, o.tolerance_m_s, progress=progress,
                                    include_linear=o.include_linear,
+                                   en14363=o.en14363_search,
                                    en14363_speed_max_m_s=o.en14363_speed_max_m_s,
                                    seed_bracket=o.seed_bracket, early_stop=o.early_stop)
     if o.method == "rampdown":

@@ -149,6 +149,11 @@ class CriticalSpeedOptions(StabilitySettings):
         None, edge="km/h", bounds=SPEED_BOUNDS_KMH,
         help="ramp: top of the EN 14363 instability search (default: the bracket top; "
              "the EN limits are usually exceeded well above the limit-cycle onset)")
+    en14363_search: bool = option(
+        True, id_omit=(True,),
+        help="ramp: also bisect for the EN 14363 instability speed, from the runs the "
+             "limit-cycle search made (off: the limit-cycle speed only, up to half the "
+             "runs fewer; the EN 14363 ratios of the runs made are still reported)")
     include_linear: bool = option(
         True, flag="--linear",
         help="the linear critical speeds beside the result (17-DOF model and the Hopf "

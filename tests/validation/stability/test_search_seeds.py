@@ -158,3 +158,28 @@ def test_ramp_method_seeded_gives_both_speeds_within_tolerance_in_fewer_runs(des
                                                                       431.5 * KMH])
             assert "searched from 375.9-431.5 km/h" in res.note
     assert out[True] < out[False]
+
+
+def test_without_the_en14363_search_only_the_limit_cycle_runs_are_made(design):
+    """en14363=False (the declared ``en14363_search`` off): the same limit-cycle answer
+    from exactly the limit-cycle search's runs, and an EN 14363 criterion that says it
+    was not searched (never a number)."""
+    st = StabilitySettings()
+    made = {}
+    for en in (True, False):
+        calls = []
+        res = critical_speed_ramp(design, st, LO, HI, TOL, include_linear=False,
+                                  run_at=_fake_runs(423.0 * KMH, 546.0 * KMH, calls),
+                                  seed_speeds=[375.88 * KMH, 431.5 * KMH], en14363=en)
+        made[en] = (res.critical_speed_m_s, len(calls), res.criteria["en14363"])
+    assert made[False][0] == made[True][0]
+    assert made[False][1] < made[True][1]
+    off = made[False][2]
+    assert off.speed_m_s is None and "not searched" in off.note
+    assert made[True][2].speed_m_s == pytest.approx(546.0 * KMH, abs=TOL)
+
+
+def test_the_en14363_search_switch_is_a_declared_option():
+    from validation.stability.settings import CriticalSpeedOptions
+    assert CriticalSpeedOptions().en14363_search is True
+    assert CriticalSpeedOptions(en14363_search=False).checked().en14363_search is False
