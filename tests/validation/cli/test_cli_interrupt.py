@@ -14,11 +14,15 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
 #: CPU seconds after which the run is surely in the solver (start-up takes ~1.5 s)
 SOLVING_AFTER_CPU_S = 4.0
+#: CPU seconds after a case's record appears by which the next run is in its solver
+#: (building a run's model takes about 0.3 s; each ramp run below solves for ~4 s)
+NEXT_RUN_SOLVING_CPU_S = 1.5
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -27,16 +31,28 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def _interrupt(args, signum, cwd):
+def _interrupt(args, signum, cwd, after_file=None):
+    """Run ``railval ARGS``, send ``signum`` once it is surely solving, return (exit code,
+    stdout, stderr). ``after_file``: a glob (relative to ``cwd``) that must match first —
+    a finished case's record —, then the signal goes :data:`NEXT_RUN_SOLVING_CPU_S` of CPU
+    later, inside the next run's solver (a run's set-up takes well under that)."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "validation", *args], cwd=cwd, stdout=subprocess.PIPE,
         stderr=subprocess.PIPE, text=True,
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 240
-    while _cpu_seconds(proc.pid) < SOLVING_AFTER_CPU_S:
-        assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() < deadline, "the run did not get going"
-        time.sleep(0.2)
+
+    def wait(done, why):
+        while not done():
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() < deadline, why
+            time.sleep(0.1)
+    wait(lambda: _cpu_seconds(proc.pid) >= SOLVING_AFTER_CPU_S, "the run did not get going")
+    if after_file is not None:
+        wait(lambda: any(Path(cwd).glob(after_file)), "no case finished")
+        cpu = _cpu_seconds(proc.pid)
+        wait(lambda: _cpu_seconds(proc.pid) >= cpu + NEXT_RUN_SOLVING_CPU_S,
+             "the next run did not get going")
     proc.send_signal(signum)
     out, err = proc.communicate(timeout=120)
     return proc.returncode, out, err
@@ -64,17 +80,19 @@ def test_ramp_interrupted_stops_every_speed(tmp_path):
     no finished case is removed."""
     import json
     out_dir = tmp_path / "o"
+    # records of 60 s: each run solves for seconds, so the signal, sent after the first
+    # case's record appeared, lands in the second run's solver
     code, out, err = _interrupt(["ramp", "original", "--speeds", "300,320,340,360",
-                                 "--out", str(out_dir)], signal.SIGINT, tmp_path)
+                                 "--record", "60", "--out", str(out_dir)], signal.SIGINT,
+                                tmp_path, after_file="o/cases/*.json")
     assert code == 130, (out, err)
     assert "railval: interrupted (SIGINT while solving" in err, err
     assert "diverged" not in out + err and "km/h" not in out, out
-    if out_dir.exists():
-        manifest = json.loads((out_dir / "manifest.json").read_text())
-        assert manifest["state"] == "interrupted"
-        statuses = [c["status"] for c in manifest["cases"].values()]
-        finished = [s for s in statuses if s != "pending"]
-        assert finished and set(finished) == {"ok"} and statuses[-1] == "pending"
-        assert len(list((out_dir / "cases").glob("*.json"))) == len(finished)
-        assert f"railval nightly --resume {out_dir}" in err
+    manifest = json.loads((out_dir / "manifest.json").read_text())
+    assert manifest["state"] == "interrupted"
+    statuses = [c["status"] for c in manifest["cases"].values()]
+    finished = [s for s in statuses if s != "pending"]
+    assert finished and set(finished) == {"ok"} and statuses[-1] == "pending"
+    assert len(list((out_dir / "cases").glob("*.json"))) == len(finished) < 4
+    assert f"railval nightly --resume {out_dir}" in err
     assert list(tmp_path.glob("**/.railval-*")) == []
