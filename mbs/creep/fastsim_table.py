@@ -64,10 +64,25 @@ multilinear table converges only as the first power of its spacing across them. 
 cell of the table is checked against the direct FASTSIM at its centre and at four interior
 points (:data:`CHECK_POINTS`) when the table is built; a cell whose error exceeds
 :data:`CELL_TOLERANCE` (of μN on Fx, Fy; of μN sqrt(ab) on Mz) is marked, and a state in
-a marked cell is computed by the direct FASTSIM. The accuracy against the direct FASTSIM
-over the whole creepage range, and how often runs take the direct path, are measured by
-``benchmarks/creep_table_accuracy.py`` and tested in
+a marked cell is computed by the direct FASTSIM. The check points bound a cell's error
+only where they see it: inside a certified cell it can exceed the tolerance where a kink
+crosses the cell between them (0.64 % of μN at most found on the states of the S1002 run
+below, in one cell of the spin-dominated band), within the law's 1 %. The accuracy against
+the direct FASTSIM over the whole creepage range, and how often runs take the direct path,
+are measured by ``benchmarks/creep_table_accuracy.py`` and tested in
 ``tests/mbs/creep/test_creep_fastsim_table.py``; the numbers are in docs/theory/creep.md.
+
+On a run's own states
+---------------------
+``benchmarks/creep_table_states.py`` records the slots in contact of a run and compares
+the two laws on exactly those states. On S1002 / 60E1 1:20 at ERRI low × 0.25, 200 km/h
+(``tests/mbs/creep/test_creep_table_run_states.py``): the treads within 0.07 % of μN
+(summed lateral force +0.008 %), the sliding second contact on the flange root within
+0.25 % (mean along the force +0.04 %: the direct law's own wiggle near full sliding,
+smoothed). A single run there is no measure of the law: the ride amplifies any change of
+the forces of this size (so does G × 1.0003 under the direct law) into a different
+late motion of a bogie; ``benchmarks/creep_table_ensemble.py`` compares the two laws over
+ensembles of runs (within 0.2 % at 200 km/h, docs/theory/creep.md).
 
 Cost: about 0.2–0.3 µs per call in the kernel against 4 µs of the direct FASTSIM (default
 grid); a table of 19 MB (float64), built on both cores in about 10 s (22 s on a loaded
