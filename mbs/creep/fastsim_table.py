@@ -61,13 +61,14 @@ Certified cells
 ---------------
 The forces have kinks where the zones of adhesion and slip change their topology, and a
 multilinear table converges only as the first power of its spacing across them. So every
-cell of the table is checked against the direct FASTSIM at its centre and at four interior
-points (:data:`CHECK_POINTS`) when the table is built; a cell whose error exceeds
-:data:`CELL_TOLERANCE` (of μN on Fx, Fy; of μN sqrt(ab) on Mz) is marked, and a state in
-a marked cell is computed by the direct FASTSIM. The check points bound a cell's error
-only where they see it: inside a certified cell it can exceed the tolerance where a kink
-crosses the cell between them (0.64 % of μN at most found on the states of the S1002 run
-below, in one cell of the spin-dominated band), within the law's 1 %. The accuracy against
+cell of the table is checked against the direct FASTSIM at 19 interior points
+(:data:`CHECK_POINTS`: its centre, four points on its diagonals and the 16 at 1/4 and 3/4
+of every axis) when the table is built; a cell whose error exceeds :data:`CELL_TOLERANCE`
+(of μN on Fx, Fy; of μN sqrt(ab) on Mz) is marked, and a state in a marked cell is
+computed by the direct FASTSIM. The check points bound a cell's error only where they see
+it: with the first five alone a certified cell of the spin-dominated band erred by 0.64 %
+of μN inside (a kink crossing it between them) at the states of the S1002 run below; with
+the 19, 0.29 % at most on those states. The accuracy against
 the direct FASTSIM over the whole creepage range, and how often runs take the direct path,
 are measured by ``benchmarks/creep_table_accuracy.py`` and tested in
 ``tests/mbs/creep/test_creep_fastsim_table.py``; the numbers are in docs/theory/creep.md.
@@ -79,14 +80,14 @@ the two laws on exactly those states. On S1002 / 60E1 1:20 at ERRI low × 0.25, 
 (``tests/mbs/creep/test_creep_table_run_states.py``): the treads within 0.07 % of μN
 (summed lateral force +0.008 %), the sliding second contact on the flange root within
 0.25 % (mean along the force +0.04 %: the direct law's own wiggle near full sliding,
-smoothed). A single run there is no measure of the law: the ride amplifies any change of
+smoothed; measured with the five check points). A single run there is no measure of the law: the ride amplifies any change of
 the forces of this size (so does G × 1.0003 under the direct law) into a different
 late motion of a bogie; ``benchmarks/creep_table_ensemble.py`` compares the two laws over
 ensembles of runs (within 0.2 % at 200 km/h, docs/theory/creep.md).
 
 Cost: about 0.2–0.3 µs per call in the kernel against 4 µs of the direct FASTSIM (default
-grid); a table of 19 MB (float64), built on both cores in about 10 s (22 s on a loaded
-machine) when it is not in the cache.
+grid); a table of 19 MB (float64), built on both cores in about 20 s when it is not in the
+cache (10 s with the five check points of the first release).
 
 Cached in memory and on disk (``<cache>/creep_tables/<key>.npy``, beside the contact
 tables of :func:`profiles.cache.cache_dir`), keyed by the grid, the law's options,
@@ -97,6 +98,7 @@ from __future__ import annotations
 
 import hashlib
 import inspect
+import itertools
 import math
 from math import atan2, log, pi, sqrt
 
@@ -125,9 +127,15 @@ N_E = 2 * NE_POLE + NE_MID + 1
 #: a cell whose interpolation misses the direct FASTSIM by more than this at a check
 #: point (of μN on Fx, Fy; of μN sqrt(ab) on Mz) is computed directly
 CELL_TOLERANCE = 3e-3
-#: the check points of a cell (fractions of the cell along r, τ, θ, e)
-CHECK_POINTS = ((0.5, 0.5, 0.5, 0.5), (0.25, 0.75, 0.25, 0.75), (0.75, 0.25, 0.75, 0.25),
-                (0.15, 0.85, 0.85, 0.15), (0.85, 0.15, 0.15, 0.85))
+#: the check points of a cell (fractions of the cell along r, τ, θ, e): its centre, four
+#: points on its diagonals and the 16 points at 1/4 and 3/4 of every axis (19 distinct;
+#: the first five alone passed a cell of the spin-dominated band that a kink crosses
+#: between them, 0.64 % of μN inside it at the S1002 flange-root contact's states:
+#: docs/theory/creep.md)
+_DIAGONAL_POINTS = ((0.5, 0.5, 0.5, 0.5), (0.25, 0.75, 0.25, 0.75), (0.75, 0.25, 0.75, 0.25),
+                    (0.15, 0.85, 0.85, 0.15), (0.85, 0.15, 0.15, 0.85))
+CHECK_POINTS = _DIAGONAL_POINTS + tuple(p for p in itertools.product((0.25, 0.75), repeat=4)
+                                        if p not in _DIAGONAL_POINTS)
 
 # header of the packed table (float64 array): its layout; then the node data
 # (n_r, n_m, n_th, n_e, 3) in C order; then one flag per cell (1.0: direct)

@@ -16,13 +16,14 @@ flange root (γ ≈ 0.1 rad: a/b 0.86–0.92, ξx −1.8…−2.4e-3 from the ro
 difference of the two points, |ξy| ≤ 5e-4, 0.2 ≤ |φ| ≤ 0.9 1/m, N 40 N–49 kN), which
 slides (|F| ≈ 0.96 μN). Measured on those boxes (1500 states each, the seeds below):
 tread max |ΔF| 0.13 % of μN (99 %: 0.10 %), |ΔMz| 0.14 % of μN sqrt(ab), mean error along
-F −0.004 %; flange root max 0.57 % of μN, 99 % 0.25 %, |ΔMz| 0.28 %, mean along F
-+0.074 % (the direct law's own discretisation wiggle near full sliding, which the table
-smooths). The flange root's largest errors (0.64 % over 20 000 states) lie in one
-certified cell of the spin-dominated band (spin elevation e ≈ 1.23 rad, φ ≈ 0.8–0.9 1/m,
-the far tail of the run's spin): its five check points pass the cell tolerance of 0.3 %,
-its interior does not — inside the law's bound of 1 % of μN. In the run itself the
-largest error on a visited state was 0.25 % of μN. Tolerances below: those, with margin.
+F −0.004 %; flange root max 0.27 % of μN (0.29 % over 20 000 states), 99 % 0.24 %, |ΔMz|
+0.28 %, mean along F +0.075 % (the direct law's own discretisation wiggle near full
+sliding, which the table smooths). The flange-root bound of 0.35 % fails on the table
+certified at five check points per cell (max 0.57 % here, 0.64 % over 20 000 states: one
+certified cell of the spin-dominated band, spin elevation e ≈ 1.23 rad at φ ≈ 0.8–0.9
+1/m, erred inside between its check points) and holds with the 19 of
+:data:`mbs.creep.fastsim_table.CHECK_POINTS`. In the run itself the largest error on a
+visited state was 0.25 % of μN.
 """
 
 import math
@@ -81,10 +82,10 @@ def errors(x, direct, table):
 
 @pytest.mark.parametrize("kind, f_max, f_p99, mz_max, along_max",
                          [("tread", 2e-3, 1.5e-3, 2e-3, 2e-4),
-                          ("flange", 7e-3, 3e-3, 4e-3, 1.5e-3)])
+                          ("flange", 3.5e-3, 3e-3, 4e-3, 1.5e-3)])
 def test_table_on_the_s1002_runs_states(kind, f_max, f_p99, mz_max, along_max):
     """Tread: |ΔF| ≤ 0.2 % of μN (99 %: 0.15 %), |ΔMz| ≤ 0.2 % of μN sqrt(ab), mean error
-    along F within ±0.02 %; flange root (sliding): 0.7 % (99 %: 0.3 %, the cell
+    along F within ±0.02 %; flange root (sliding): 0.35 % (99 %: 0.3 %, the cell
     tolerance), 0.4 %, ±0.15 % (measured: module docstring)."""
     x = run_states(kind, 1500, seed=7)
     direct, table = forces(x, tabulated=False), forces(x, tabulated=True)
