@@ -93,6 +93,9 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--factors", default=None,
                     help="comma-separated relative changes f of G (G × (1 + f))")
+    ap.add_argument("--laws", default="direct,tabulated",
+                    help="which laws run (default both; one of them to add runs to an "
+                         "earlier ensemble of the other)")
     ap.add_argument("--json", default=None, metavar="FILE")
     args = ap.parse_args(argv)
     from mbs.creep import G_STEEL
@@ -105,6 +108,8 @@ def main(argv=None):
           flush=True)
     for f in factors:
         for law, opts in (("direct", "tabulated=false"), ("tabulated", "tabulated=true")):
+            if law not in args.laws.split(","):
+                continue
             r = one_run(args.speed, opts, G_STEEL * (1.0 + f), wc, args.track_scale,
                         args.length, args.seed)
             r["factor"] = f
@@ -116,6 +121,11 @@ def main(argv=None):
             else:
                 print(f"| {f:+.1e} | {law} | {r['status']} | | | | {r['wall_s']:.1f} |",
                       flush=True)
+    if not (runs["direct"] and runs["tabulated"]):
+        if args.json:
+            Path(args.json).write_text(json.dumps({"runs": runs, "args": vars(args)},
+                                                  indent=1))
+        return
     s = summary(runs)
     print("\n| law | n | " + " | ".join(f"{k}: mean ± std (min–max)" for k in KEYS)
           + " |\n| --- | --- |" + " --- |" * len(KEYS))

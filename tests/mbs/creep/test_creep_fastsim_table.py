@@ -4,8 +4,8 @@ References: the direct FASTSIM of the same options (:func:`mbs.creep.fastsim.fas
 through the kernel's dispatch) — the table's nodes are that law, so at the nodes the two
 agree to rounding, between them within the stated tolerance: **1 % of μN on the force
 (Fx, Fy) over the whole creepage range** (every creepage and the spin from zero to 300
-times saturation, a/b 0.1–25), 1.5 % of μN sqrt(ab) on the spin moment (measured: 0.83 %
-and 1.33 % at most over 10⁶ states, benchmarks/creep_table_accuracy.py), and at small
+times saturation, a/b 0.1–25), 1.5 % of μN sqrt(ab) on the spin moment (measured: 0.55 %
+and 0.72 % at most over 10⁶ states, benchmarks/creep_table_accuracy.py), and at small
 creepage the law's own linear limit (0.1 % of the linear terms). The symmetries the table
 folds the states by are checked on the direct law itself.
 """
