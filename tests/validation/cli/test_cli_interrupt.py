@@ -86,7 +86,10 @@ def test_ramp_interrupted_stops_every_speed(tmp_path):
                                  "--record", "60", "--out", str(out_dir)], signal.SIGINT,
                                 tmp_path, after_file="o/cases/*.json")
     assert code == 130, (out, err)
-    assert "railval: interrupted (SIGINT while solving" in err, err
+    # in the next run's solver as a rule; between two runs (a cold numba cache compiles
+    # there) the outcome is the same, and the message then says only the signal — "while
+    # solving" itself is the simulate tests' (one long run)
+    assert "railval: interrupted (SIGINT" in err, err
     assert "diverged" not in out + err and "km/h" not in out, out
     manifest = json.loads((out_dir / "manifest.json").read_text())
     assert manifest["state"] == "interrupted"
