@@ -214,6 +214,11 @@ def _print_summary(s: dict):
         print(f"max Y/Q: {s['max_Y_over_Q']:.3f} (instantaneous peak of any wheel, "
               "unfiltered: not the EN 14363 assessment, whose 2 m sliding mean against "
               "Nadal's limit railval curving reports)")
+        check = s.get("derailment_check")
+        if check and s["status"] == "ok":
+            print(f"derailment check passed: no wheel's Y/Q stayed above Nadal's limit "
+                  f"{check['nadal_limit']:.2f} (flange angle {check['flange_angle_deg']:.0f}°, "
+                  f"μ {check['mu']:g}) over {check['distance_m']:g} m of track")
     for k, v in s.items():
         if k.startswith("rms_"):
             print(f"r.m.s. {k[4:].replace('_ay_m_s2', '')} lateral acceleration: "

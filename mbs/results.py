@@ -162,6 +162,9 @@ class RunResult:
         yq = [c for c in h.columns if c.endswith(("_YQL", "_YQR"))]
         if yq and len(h):
             out["max_Y_over_Q"] = float(np.nanmax(h[yq].to_numpy()))
+            check = self.meta.get("derailment_check")
+            if check:
+                out["derailment_check"] = dict(check)
         for c in h.columns:
             if c.endswith("_ay_m_s2") and "_p" in c and len(h):
                 out[f"rms_{c}"] = float(np.sqrt(np.mean(h[c].to_numpy() ** 2)))

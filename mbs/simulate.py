@@ -9,6 +9,7 @@ version, parameter hash, solver settings, track and creep law) in ``result.meta`
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from mbs.model import Safeguards, SolverSettings, VehicleModel
@@ -162,6 +163,10 @@ def simulate(design, track, spec: RunSpec, stop=None):
         speed_profile=vars(spec.speed), duration_s=duration,
         track=getattr(track, "meta", {}), solver=spec.solver.as_dict(),
         creep_law=model.creep.describe(), mu=model.mu,
+        derailment_check={"nadal_limit": model.nadal, "mu": model.mu,
+                          "flange_angle_deg": math.degrees(
+                              model.safeguards.flange_angle_rad),
+                          "distance_m": model.safeguards.nadal_distance_m},
         leading_wheelset=model.layout.meta["leading_wheelset"],
         car_x_m=dict(model.layout.meta["car_x"]),
         car_orientation=dict(model.layout.meta["car_orientation"]),
