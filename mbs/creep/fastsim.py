@@ -65,6 +65,7 @@ from mbs.creep.laws import FASTSIM_BOUNDS as BOUNDS
 from mbs.creep.laws import FASTSIM_FLEXIBILITIES as FLEXIBILITIES
 from mbs.creep.laws import FASTSIM_NX as NX_DEFAULT
 from mbs.creep.laws import FASTSIM_NY as NY_DEFAULT
+from mbs.creep.bounds import clamp_spin_moment, clamp_to_friction
 from mbs.creep.linear import G_STEEL
 
 
@@ -213,16 +214,8 @@ def fastsim_core(xi_x, xi_y, phi, N, a, b, L1, L2, L3, mu, nx, ny, parabolic, ri
     if richardson:
         # the extrapolation may overshoot the friction limit by a hair near saturation
         fmax = mu * N
-        f2 = fx * fx + fy * fy
-        if f2 > fmax * fmax:
-            r = fmax / sqrt(f2)
-            fx *= r
-            fy *= r
-        mmax = fmax * sqrt(0.2 * (a * a + b * b))
-        if mz > mmax:
-            mz = mmax
-        elif mz < -mmax:
-            mz = -mmax
+        fx, fy = clamp_to_friction(fx, fy, fmax)
+        mz = clamp_spin_moment(mz, fmax, a, b)
     return fx, fy, mz
 
 

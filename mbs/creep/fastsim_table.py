@@ -91,7 +91,8 @@ cache (10 s with the five check points of the first release).
 
 Cached in memory and on disk (``<cache>/creep_tables/<key>.npy``, beside the contact
 tables of :func:`profiles.cache.cache_dir`), keyed by the grid, the law's options,
-:data:`VERSION` and the source of this module and of :mod:`mbs.creep.fastsim`.
+:data:`VERSION` and the sources of this module, of :mod:`mbs.creep.fastsim` and of
+:mod:`mbs.creep.bounds`.
 """
 
 from __future__ import annotations
@@ -110,6 +111,7 @@ from mbs.grid import grid_index
 from mbs.creep.fastsim import (broadcast_flat, fastsim, fastsim_core, fastsim_flexibilities,
                                fastsim_vec)
 from mbs.creep.laws import FASTSIM_BOUNDS, FASTSIM_NX, FASTSIM_NY
+from mbs.creep.bounds import clamp_spin_moment, clamp_to_friction
 from mbs.creep.linear import G_STEEL
 
 #: algorithm version of the table (part of its cache key)
@@ -154,11 +156,13 @@ _MEMORY: dict = {}
 
 def table_key(nx: int, ny: int, parabolic: bool, richardson: bool) -> str:
     """Cache key of the table of these FASTSIM options: a hash of the grid, the options,
-    :data:`VERSION` and the sources of this module and of :mod:`mbs.creep.fastsim`."""
+    :data:`VERSION` and the sources of this module, of :mod:`mbs.creep.fastsim` and of the
+    bounds both apply (:mod:`mbs.creep.bounds`)."""
+    import mbs.creep.bounds as bounds
     import mbs.creep.fastsim as fs
     from railval.provenance import stable_hash
     src = hashlib.sha256()
-    for mod in (fs, inspect.getmodule(table_key)):
+    for mod in (fs, bounds, inspect.getmodule(table_key)):
         src.update(inspect.getsource(mod).encode())
     return stable_hash({"version": VERSION,
                         "grid": [R_MIN, R_MAX, N_R, C_M, N_M, N_THETA, NE_POLE, NE_MID,
@@ -500,16 +504,8 @@ def fastsim_tabulated(xi_x, xi_y, phi, N, a, b, c11, c22, c23, mu, G, table):
     fy = s1 * s2 * fmax * (s * gy + wl * ly)
     mz = s1 * s2 * fmax * sqrt(a * b) * (s * gm + wl * lm)
     # the direct law's bounds, against the interpolation's overshoot
-    f2 = fx * fx + fy * fy
-    if f2 > fmax * fmax:
-        sc = fmax / sqrt(f2)
-        fx *= sc
-        fy *= sc
-    mmax = fmax * sqrt(0.2 * (a * a + b * b))
-    if mz > mmax:
-        mz = mmax
-    elif mz < -mmax:
-        mz = -mmax
+    fx, fy = clamp_to_friction(fx, fy, fmax)
+    mz = clamp_spin_moment(mz, fmax, a, b)
     # the law's exact zeros (Fx odd in u_x at fixed (u_y, k); Fy, Mz vanish with u_y = k
     # = 0), which the interpolation leaves as residues of 1e-17 μN
     if ux == 0.0:
